@@ -20,6 +20,7 @@ void add_info(CLI::App& app, Action& action) {
         "info", "Print what a sequence folder, TUM RGB-D folder, video or trajectory log holds");
     cmd->add_option("input", opts->input, "sequence folder, TUM folder, video file or .log file")
         ->required();
+    cmd->add_option("--json", opts->json_out, "also write the summary as JSON to this file");
     cmd->callback([&action, opts] { action = [opts] { return run_info(*opts); }; });
 }
 

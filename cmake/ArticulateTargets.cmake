@@ -4,6 +4,10 @@
 function(articulate_add_stage name)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  if(NOT sources)
+    message(STATUS "articulate: stage ${name} has no sources yet; skipped")
+    return()
+  endif()
   add_library(articulate_${name} STATIC ${sources})
   add_library(articulate::${name} ALIAS articulate_${name})
   target_include_directories(articulate_${name} PUBLIC

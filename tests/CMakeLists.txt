@@ -8,7 +8,6 @@ target_compile_features(articulate_test_common PUBLIC cxx_std_20)
 target_compile_definitions(articulate_test_common PRIVATE
     ARTICULATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ARTICULATE_CLI_PATH="$<TARGET_FILE:articulate>")
-add_dependencies(articulate_test_common articulate)
 articulate_set_warnings(articulate_test_common)
 
 # Tests of a stage live in tests/<stage>/; the command-line tests in tests/apps/.

@@ -9,6 +9,7 @@ namespace articulate::cli {
 
 struct InfoOptions {
     std::string input;  ///< sequence folder, TUM folder, video file or trajectory log
+    std::string json_out;  ///< optional: also write the summary as JSON here
 };
 int run_info(const InfoOptions& options);
 

@@ -22,7 +22,8 @@ std::string model_to_urdf(const KinematicModel& model, const std::string& robot_
 void write_model_urdf(const std::filesystem::path& path, const KinematicModel& model,
                       const std::string& robot_name = "articulated_object");
 
-/// frame,timestamp_s,<joint name>... one row per frame; joint name = "<parent>_<child>_<type>".
+/// frame,timestamp_s,joint_<parent>_<child>... one row per frame, values as in model.json
+/// ([rad] or [m]); empty where a value is unknown. Joint names match the URDF.
 void write_joint_states_csv(const std::filesystem::path& path, const KinematicModel& model,
                             const std::vector<double>& timestamps = {});
 
