@@ -1,0 +1,80 @@
+#pragma once
+// The joint between two bodies from the child's feature trajectories in the parent's frame
+// (Katz et al., ICRA 2013, Sec. IV-D): rigid (relative motion within noise), prismatic (RANSAC
+// line fit, trajectories of about equal length), revolute (RANSAC circle per trajectory, the
+// axis a line through the circle centres), else disconnected. The type is chosen by model
+// selection over residual likelihoods with a BIC penalty (Sturm, Stachniss, Burgard, JAIR 2011,
+// Sec. 4); docs/kinematics.md derives the likelihoods.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "articulate/core/kinematic_model.hpp"
+#include "articulate/core/trajectory.hpp"
+
+namespace articulate::kinematics {
+
+struct JointFitConfig {
+    /// Measurement noise per coordinate: Kinect depth quantisation is about 1.5 cm at 2 m, a
+    /// uniform step has sigma = step / sqrt(12) ~ 4.3 mm, rounded up for the lateral error.
+    double noise_sigma = 0.005;       ///< [m]
+    double inlier_threshold = 0.015;  ///< [m] RANSAC inlier distance, 3 sigma
+    double min_fitness =
+        0.8;  ///< inlier share a joint model needs (Katz 2013: "fitness above 80 %")
+    double outlier_probability = 0.05;  ///< share of observations from no model (mixture weight)
+    double workspace_extent = 2.0;      ///< [m] side of the cube an unconstrained point roams in
+    /// Revolute prior: the doors, lids and handles of household mechanisms turn on radii under
+    /// ~1 m (a room door's handle sits ~0.8 m from its hinge); a wider circle through a short
+    /// path is a straight path bent by drift or noise (a drawer pulled off-line), not a hinge.
+    double max_radius = 1.2;  ///< [m]
+    /// Frames enter the fit only once the child moved this far since the last one used, so a
+    /// dwell at rest does not outvote the motion; about the noise level.
+    double keyframe_motion = 0.005;  ///< [m]
+    int ransac_iterations = 100;
+    int max_trajectories = 24;  ///< features used per pair (evenly chosen); bounds the run time
+    int min_observations = 3;   ///< valid frames a trajectory needs to take part
+    bool refine = true;         ///< geometric (Ceres) refinement of the circle fits and the axis
+    int max_refine_observations = 600;  ///< observations in the joint axis refinement (subsampled)
+    double min_rotation_for_poses = 0.05;  ///< [rad] poses give the revolute axis beyond this
+    uint64_t seed = 1;
+
+    bool is_valid(std::string* why = nullptr) const;
+};
+
+struct JointFitResult {
+    bool ok = false;  ///< false only for unusable input (no trajectory with enough frames)
+    JointType type = JointType::Disconnected;
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit, in the parent frame
+    Eigen::Vector3d origin =
+        Eigen::Vector3d::Zero();  ///< [m] revolute: axis point nearest the child's
+                                  ///< centroid at its first frame; else that centroid
+    double radius = 0.0;          ///< [m] revolute: distance from the axis to that centroid
+    double travel = 0.0;  ///< [m] prismatic: max - min displacement; revolute: arc of the centroid
+    double confidence = 0.0;  ///< probabilities[type]
+    JointTypeProbabilities probabilities;
+    std::array<double, 4> bic{};      ///< per type as kJointTypes; lower is better
+    std::array<double, 4> fitness{};  ///< inlier share per type (disconnected: 1)
+    /// Per frame: revolute angle [rad] / prismatic displacement [m] relative to the first frame;
+    /// the axis sign makes the largest excursion positive. Zeros for rigid and disconnected.
+    std::vector<double> values;
+    int num_trajectories = 0;  ///< trajectories used
+    int num_observations = 0;
+    std::string message;
+};
+
+/// child_trajectories_in_parent[i][t]: position of child feature i at frame t in the parent's
+/// frame; invalid frames are NaN vectors. All trajectories have the same number of frames.
+JointFitResult fit_joint(
+    const std::vector<std::vector<Eigen::Vector3d>>& child_trajectories_in_parent,
+    const JointFitConfig& config);
+
+/// The same, with the child's poses in the parent frame per frame (T_parent_child; invalid frames
+/// flagged). The poses give the revolute axis direction (from the relative rotations) and the
+/// joint values; the positions still decide the type. Used for 7-column logs and the pipeline.
+JointFitResult fit_joint(
+    const std::vector<std::vector<Eigen::Vector3d>>& child_trajectories_in_parent,
+    const RigidTrajectory& T_parent_child, const JointFitConfig& config);
+
+}  // namespace articulate::kinematics

@@ -1,0 +1,41 @@
+#pragma once
+// The kinematic model of a scene (Katz et al., ICRA 2013, Sec. IV-D/E): a joint hypothesis for
+// every pair of bodies from the child's feature trajectories in the parent's frame, then the
+// spanning tree rooted at the static body 0 that maximises the summed log Bayes factor of
+// "connected by the best joint" over "disconnected" (after Sturm et al., JAIR 2011, Sec. 5),
+// so the model is always a tree.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "articulate/core/feature_tracks.hpp"
+#include "articulate/core/kinematic_model.hpp"
+#include "articulate/kinematics/joint_fit.hpp"
+
+namespace articulate::kinematics {
+
+struct KinematicsConfig {
+    JointFitConfig joint;
+    int min_features = 3;  ///< a body with fewer labelled features is left out of the pairs
+    /// A pair joins the tree only if it is connected (not disconnected) with at least this
+    /// probability; bodies left over hang from body 0 by a disconnected joint.
+    double min_connected_probability = 0.5;
+
+    bool is_valid(std::string* why = nullptr) const;
+};
+
+struct KinematicsResult {
+    bool ok = false;
+    KinematicModel model;  ///< bodies 0..B-1 and one joint per non-root body; in camera frame 0
+    std::vector<JointFitResult> pairs;          ///< every evaluated pair, in the parent's frame
+    std::vector<std::pair<int, int>> pair_ids;  ///< (parent, child) of pairs[i]
+    std::string message;
+};
+
+/// labels[f] = body of feature f (0 static, -1 unassigned); T_camera_body[b] from
+/// motion::estimate_body_poses. Joint values come from the relative poses T_parent_child(t).
+KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vector<int>& labels,
+                                     const std::vector<RigidTrajectory>& T_camera_body,
+                                     const KinematicsConfig& config);
+
+}  // namespace articulate::kinematics

@@ -1,0 +1,38 @@
+#pragma once
+// Each rigid body's pose in every frame from its tracked 3-D features (Katz et al., ICRA 2013,
+// Sec. IV-C): the body's model points are its features at the reference frame, and every later
+// frame is a RANSAC least-squares rigid fit of the model points onto the observed points.
+#include <string>
+#include <vector>
+
+#include "articulate/core/feature_tracks.hpp"
+#include "articulate/core/trajectory.hpp"
+#include "articulate/motion/rigid_fit.hpp"
+
+namespace articulate::motion {
+
+struct BodyPosesConfig {
+    RigidFitConfig fit;
+    int min_points = 3;  ///< features with a 3-D point needed to estimate a pose in a frame
+
+    bool is_valid(std::string* why = nullptr) const;
+};
+
+struct BodyPosesResult {
+    /// Index = body label. T_camera_body[b][0] puts the body frame at the centroid of its
+    /// features at frame 0 with axes aligned with the camera; frames without enough features
+    /// are marked invalid.
+    std::vector<RigidTrajectory> T_camera_body;
+    std::vector<int> num_features;      ///< per body: features with this label
+    std::vector<int> num_valid_frames;  ///< per body
+    std::vector<std::string> warnings;
+};
+
+/// labels[f] = body of feature f (0 = static, -1 = unassigned and ignored); bodies 0..num_bodies-1.
+/// A feature first seen after frame 0 joins its body's model points at the first frame where the
+/// body's pose is known, so tracks that start late still contribute. When a body has too few
+/// points at frame 0, its first frame with enough points is the reference (a warning says so).
+BodyPosesResult estimate_body_poses(const FeatureTracks& tracks, const std::vector<int>& labels,
+                                    int num_bodies, const BodyPosesConfig& config);
+
+}  // namespace articulate::motion

@@ -1,0 +1,46 @@
+#pragma once
+// Least-squares rigid transform between corresponding 3-D point sets (Kabsch/Umeyama, via
+// Eigen::umeyama) inside RANSAC, so that badly tracked features do not bend a body's pose
+// (Katz et al., ICRA 2013, Sec. IV-C: each body's pose from its features by SVD).
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "articulate/core/se3.hpp"
+
+namespace articulate::motion {
+
+struct RigidFitConfig {
+    int ransac_iterations =
+        200;  ///< upper bound; stops early once an all-inlier sample is 99 % likely
+    /// [m] residual of an inlier. A residual holds the depth error of two measurements (model and
+    /// frame); Kinect disparity steps are 1.2 cm at 2 m and 1.7 cm at 2.4 m, so 1 cm rejects
+    /// half of a good background: 2 cm is Katz's epsilon_motion, set by the same quantisation.
+    double inlier_threshold = 0.02;
+    /// Skip sampling when the plain least-squares fit already explains this share of the points:
+    /// with at most 1 - share gross outliers, refitting on the inliers removes them.
+    double accept_plain_share = 0.8;
+    uint64_t seed = 1;                  ///< seeds the std::mt19937 that draws the minimal samples
+    int min_points = 3;                 ///< a rigid transform needs three non-collinear points
+    double success_probability = 0.99;  ///< adaptive RANSAC stopping criterion, in (0, 1)
+
+    bool is_valid(std::string* why = nullptr) const;
+};
+
+struct RigidFitResult {
+    bool ok = false;
+    Pose T_dst_src = Pose::Identity();  ///< maps src points onto dst points
+    int num_inliers = 0;
+    double rms = 0.0;  ///< [m] over the inliers
+    std::vector<bool> inliers;
+    int iterations = 0;  ///< RANSAC samples drawn (0 when all points agreed with the plain fit)
+    std::string message;
+};
+
+/// Fits dst ~= T_dst_src * src. Starts with the plain least-squares fit over all points and only
+/// samples when it explains less than accept_plain_share; the final pose is refit on the inliers.
+RigidFitResult fit_rigid(const std::vector<Eigen::Vector3d>& src,
+                         const std::vector<Eigen::Vector3d>& dst, const RigidFitConfig& config);
+
+}  // namespace articulate::motion

@@ -1,0 +1,1 @@
+articulate_add_stage(kinematics DEPS articulate::motion PRIVATE_DEPS Ceres::ceres)

@@ -1,0 +1,344 @@
+#include "articulate/kinematics/joint_fit.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <random>
+
+#include "articulate/core/se3.hpp"
+#include "articulate/motion/rigid_fit.hpp"
+#include "joint_hypotheses.hpp"
+
+namespace articulate::kinematics {
+
+namespace {
+
+using detail::count_valid;
+using detail::Data;
+using detail::Density;
+using detail::Hypothesis;
+using detail::Traj;
+constexpr size_t idx(JointType t) { return static_cast<size_t>(t); }
+
+/// Up to max_trajectories of the best-observed trajectories, evenly spread over the input order
+/// (features are usually ordered spatially by the tracker), so the choice is deterministic.
+Data select_trajectories(const std::vector<Traj>& in, const JointFitConfig& config) {
+    Data d;
+    d.frames = in.empty() ? 0 : static_cast<int>(in.front().size());
+    std::vector<int> counts;
+    int best = 0;
+    for (const Traj& t : in) {
+        counts.push_back(static_cast<int>(t.size()) == d.frames ? count_valid(t) : 0);
+        best = std::max(best, counts.back());
+    }
+    std::vector<const Traj*> candidates;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n_sum = 0;
+    for (size_t i = 0; i < in.size(); ++i) {
+        if (counts[i] < config.min_observations) continue;
+        for (const auto& p : in[i])
+            if (p.allFinite()) {
+                sum += p;
+                ++n_sum;
+                break;
+            }
+        if (2 * counts[i] >= best) candidates.push_back(&in[i]);
+    }
+    if (n_sum > 0) d.centroid = sum / n_sum;
+    const size_t m = std::min(candidates.size(), static_cast<size_t>(config.max_trajectories));
+    for (size_t k = 0; k < m; ++k) d.trajs.push_back(candidates[k * candidates.size() / m]);
+    // Keyframes: a frame joins when the trajectories moved by more than keyframe_motion since
+    // the last keyframe (median over trajectories). A handle at rest repeats one measurement;
+    // counting it once per frame would let a dwell outvote the motion.
+    std::vector<bool> keep(static_cast<size_t>(d.frames), false);
+    std::vector<Eigen::Vector3d> last(d.trajs.size(), Eigen::Vector3d::Constant(std::nan("")));
+    std::vector<double> moved;
+    for (int f = 0; f < d.frames; ++f) {
+        moved.clear();
+        bool fresh = false;  // some trajectory seen for the first time
+        for (size_t i = 0; i < d.trajs.size(); ++i) {
+            const Eigen::Vector3d& p = (*d.trajs[i])[static_cast<size_t>(f)];
+            if (!p.allFinite()) continue;
+            if (!last[i].allFinite())
+                fresh = true;
+            else
+                moved.push_back((p - last[i]).norm());
+        }
+        if (!fresh && moved.empty()) continue;
+        bool k = fresh;
+        if (!k) {
+            std::nth_element(moved.begin(), moved.begin() + static_cast<long>(moved.size() / 2),
+                             moved.end());
+            k = moved[moved.size() / 2] > config.keyframe_motion;
+        }
+        if (!k) continue;
+        keep[static_cast<size_t>(f)] = true;
+        for (size_t i = 0; i < d.trajs.size(); ++i) {
+            const Eigen::Vector3d& p = (*d.trajs[i])[static_cast<size_t>(f)];
+            if (p.allFinite()) last[i] = p;
+        }
+    }
+    int kept = 0;
+    for (bool k : keep) kept += k ? 1 : 0;
+    if (kept < config.min_observations) keep.assign(keep.size(), true);  // no motion: keep all
+    for (const Traj* t : d.trajs) {
+        Traj k(t->size(), Eigen::Vector3d::Constant(std::nan("")));
+        for (size_t f = 0; f < t->size(); ++f)
+            if (keep[f]) k[f] = (*t)[f];
+        d.num_obs += count_valid(k);
+        d.key.push_back(std::move(k));
+    }
+    return d;
+}
+
+/// Joint values per frame relative to the first frame: from the poses when given, else the
+/// median over trajectories of each one's angle (displacement) change, chained over gaps.
+std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const Eigen::Vector3d& p,
+                                 const Data& d, const RigidTrajectory* poses) {
+    std::vector<double> values(static_cast<size_t>(d.frames), 0.0);
+    if (type != JointType::Revolute && type != JointType::Prismatic) return values;
+    const bool revolute = type == JointType::Revolute;
+    if (poses && poses->num_frames() == d.frames) {
+        int ref = -1;
+        for (int t = 0; t < d.frames && ref < 0; ++t)
+            if (poses->valid[static_cast<size_t>(t)]) ref = t;
+        if (ref >= 0) {
+            const Pose T_ref_inv = poses->T_camera_body[static_cast<size_t>(ref)].inverse();
+            double last = 0.0;
+            for (int t = 0; t < d.frames; ++t) {
+                if (poses->valid[static_cast<size_t>(t)]) {
+                    const Pose M = poses->T_camera_body[static_cast<size_t>(t)] * T_ref_inv;
+                    // Displacement of the child's centroid: the frame origin may be metres
+                    // away, where rotation noise would masquerade as translation.
+                    last = revolute ? so3_log(M.linear()).dot(a)
+                                    : (M * d.centroid - d.centroid).dot(a);
+                }
+                values[static_cast<size_t>(t)] = last;
+            }
+            return values;
+        }
+    }
+    const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
+    auto raw = [&](const Eigen::Vector3d& x) {
+        const Eigen::Vector3d q = x - p;
+        return revolute ? std::atan2(v.dot(q), u.dot(q)) : a.dot(q);
+    };
+    // Per frame candidates from every trajectory, each offset to agree with the running estimate.
+    std::vector<std::vector<double>> cand(static_cast<size_t>(d.frames));
+    std::vector<double> known(static_cast<size_t>(d.frames), std::nan(""));
+    for (const Traj* tp : d.trajs) {
+        const Traj& t = *tp;
+        double prev = std::nan(""), unwrapped = 0.0, offset = std::nan("");
+        for (int f = 0; f < d.frames; ++f) {
+            if (!t[static_cast<size_t>(f)].allFinite()) continue;
+            const double r = raw(t[static_cast<size_t>(f)]);
+            if (std::isnan(prev)) {
+                unwrapped = r;
+            } else {
+                double step = r - prev;
+                if (revolute) step = std::remainder(step, 2.0 * std::numbers::pi);
+                unwrapped += step;
+            }
+            prev = r;
+            if (std::isnan(offset)) {
+                double base = 0.0;
+                for (int g = f; g >= 0; --g)
+                    if (!std::isnan(known[static_cast<size_t>(g)])) {
+                        base = known[static_cast<size_t>(g)];
+                        break;
+                    }
+                offset = base - unwrapped;
+            }
+            cand[static_cast<size_t>(f)].push_back(unwrapped + offset);
+            if (std::isnan(known[static_cast<size_t>(f)]))
+                known[static_cast<size_t>(f)] = unwrapped + offset;
+        }
+    }
+    double last = 0.0;
+    for (int f = 0; f < d.frames; ++f) {
+        auto& c = cand[static_cast<size_t>(f)];
+        if (!c.empty()) {
+            std::nth_element(c.begin(), c.begin() + static_cast<long>(c.size() / 2), c.end());
+            last = c[c.size() / 2];
+        }
+        values[static_cast<size_t>(f)] = last;
+    }
+    const double v0 = values.front();
+    for (double& x : values) x -= v0;
+    return values;
+}
+
+/// The child's motion when only its features are given: they belong to one rigid body, so a
+/// RANSAC rigid fit (motion stage, Katz 2013 Sec. IV-C) from the first frame with enough of them
+/// to every other frame gives T_parent_child up to a constant, which is all the axis and the
+/// joint values need. The shared rotation per frame constrains short arcs far better than
+/// independent circles.
+std::optional<RigidTrajectory> motion_of_features(const Data& d, const JointFitConfig& config) {
+    if (d.trajs.size() < 3) return std::nullopt;
+    int ref = -1;
+    for (int f = 0; f < d.frames && ref < 0; ++f) {
+        int n = 0;
+        for (const Traj* t : d.trajs) n += (*t)[static_cast<size_t>(f)].allFinite() ? 1 : 0;
+        if (n >= 3) ref = f;
+    }
+    if (ref < 0) return std::nullopt;
+    motion::RigidFitConfig rc;  // the motion stage's defaults: thresholds set by Kinect noise
+    rc.seed = config.seed;
+    // Model points: first the features at the reference frame, then (second round) their mean
+    // over all frames mapped back by the first round's poses, so that the reference frame's
+    // noise is not shared by every pose.
+    std::vector<Eigen::Vector3d> model;
+    for (const Traj* t : d.trajs) model.push_back((*t)[static_cast<size_t>(ref)]);
+    RigidTrajectory out;
+    std::vector<Eigen::Vector3d> src, dst;
+    for (int round = 0; round < 2; ++round) {
+        out = RigidTrajectory{};
+        for (int f = 0; f < d.frames; ++f) {
+            src.clear();
+            dst.clear();
+            for (size_t i = 0; i < d.trajs.size(); ++i) {
+                const auto& b = (*d.trajs[i])[static_cast<size_t>(f)];
+                if (model[i].allFinite() && b.allFinite()) {
+                    src.push_back(model[i]);
+                    dst.push_back(b);
+                }
+            }
+            const motion::RigidFitResult r =
+                src.size() >= 3 ? motion::fit_rigid(src, dst, rc) : motion::RigidFitResult{};
+            out.push_back(r.ok ? r.T_dst_src : Pose::Identity(), r.ok);
+        }
+        if (round == 1) break;
+        for (size_t i = 0; i < d.trajs.size(); ++i) {
+            Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+            int n = 0;
+            for (int f = 0; f < d.frames; ++f) {
+                const auto& b = (*d.trajs[i])[static_cast<size_t>(f)];
+                if (!b.allFinite() || !out.valid[static_cast<size_t>(f)]) continue;
+                sum += out.T_camera_body[static_cast<size_t>(f)].inverse() * b;
+                ++n;
+            }
+            if (n > 0) model[i] = sum / n;
+        }
+    }
+    return out;
+}
+
+JointFitResult fit(const std::vector<Traj>& trajectories, const RigidTrajectory* poses,
+                   const JointFitConfig& config) {
+    JointFitResult result;
+    if (std::string why; !config.is_valid(&why)) {
+        result.message = "invalid config: " + why;
+        return result;
+    }
+    const Data d = select_trajectories(trajectories, config);
+    if (d.trajs.empty()) {
+        result.message = "no trajectory with at least " + std::to_string(config.min_observations) +
+                         " valid frames";
+        return result;
+    }
+    std::optional<RigidTrajectory> derived;
+    if (!poses) {
+        derived = motion_of_features(d, config);
+        if (derived) poses = &*derived;
+    }
+    const Density dens(config);
+    std::array<Hypothesis, 4> hyp;
+    hyp[idx(JointType::Rigid)] = detail::rigid_hypothesis(d, config, dens);
+    hyp[idx(JointType::Prismatic)] = detail::prismatic_hypothesis(d, config, dens);
+    hyp[idx(JointType::Revolute)] = detail::revolute_hypothesis(d, config, dens, poses);
+    Hypothesis& free = hyp[idx(JointType::Disconnected)];
+    free.log_lik = d.num_obs * dens.log_workspace;  // every observation anywhere in the workspace
+    free.fitness = 1.0;
+
+    // BIC (Sturm 2011, Sec. 4.3) and the posterior over the types, with Katz's fitness gate.
+    const double log_n = std::log(static_cast<double>(d.num_obs));
+    double best_bic = std::numeric_limits<double>::infinity();
+    for (JointType t : kJointTypes) {
+        const Hypothesis& hh = hyp[idx(t)];
+        const bool eligible = t == JointType::Disconnected || hh.fitness >= config.min_fitness;
+        result.fitness[idx(t)] = hh.fitness;
+        result.bic[idx(t)] = std::isfinite(hh.log_lik) ? -2.0 * hh.log_lik + hh.num_params * log_n
+                                                       : std::numeric_limits<double>::infinity();
+        if (eligible) best_bic = std::min(best_bic, result.bic[idx(t)]);
+    }
+    double total = 0.0;
+    for (JointType t : kJointTypes) {
+        const bool eligible =
+            t == JointType::Disconnected || hyp[idx(t)].fitness >= config.min_fitness;
+        const double w = eligible && std::isfinite(result.bic[idx(t)])
+                             ? std::exp(-0.5 * (result.bic[idx(t)] - best_bic))
+                             : 0.0;
+        result.probabilities[t] = w;
+        total += w;
+    }
+    result.type = JointType::Disconnected;
+    for (JointType t : kJointTypes) {
+        result.probabilities[t] /= total;
+        if (result.probabilities[t] > result.probabilities[result.type]) result.type = t;
+    }
+    result.confidence = result.probabilities[result.type];
+
+    // Geometry and configuration tracking for the chosen type.
+    const Hypothesis& chosen = hyp[idx(result.type)];
+    result.axis = chosen.axis;
+    result.origin = d.centroid;
+    if (result.type == JointType::Revolute) {
+        result.origin = chosen.point + result.axis.dot(d.centroid - chosen.point) * result.axis;
+        result.radius = (d.centroid - result.origin).norm();
+    }
+    result.values = joint_values(result.type, result.axis, chosen.point, d, poses);
+    const auto [lo, hi] = std::minmax_element(result.values.begin(), result.values.end());
+    if (!result.values.empty() && std::abs(*lo) > std::abs(*hi)) {  // largest excursion positive
+        result.axis = -result.axis;
+        for (double& x : result.values) x = -x;
+    }
+    if (!result.values.empty()) {
+        const auto [lo2, hi2] = std::minmax_element(result.values.begin(), result.values.end());
+        const double range = *hi2 - *lo2;
+        result.travel = result.type == JointType::Revolute    ? range * result.radius
+                        : result.type == JointType::Prismatic ? range
+                                                              : 0.0;
+    }
+    result.num_trajectories = static_cast<int>(d.trajs.size());
+    result.num_observations = d.num_obs;
+    result.ok = true;
+    result.message = "ok";
+    return result;
+}
+
+}  // namespace
+
+bool JointFitConfig::is_valid(std::string* why) const {
+    auto fail = [why](const char* m) {
+        if (why) *why = m;
+        return false;
+    };
+    if (!(noise_sigma > 0.0)) return fail("noise_sigma must be positive [m]");
+    if (!(inlier_threshold > 0.0)) return fail("inlier_threshold must be positive [m]");
+    if (!(min_fitness >= 0.0 && min_fitness <= 1.0)) return fail("min_fitness must lie in [0, 1]");
+    if (!(outlier_probability > 0.0 && outlier_probability < 1.0))
+        return fail("outlier_probability must lie in (0, 1)");
+    if (!(workspace_extent > 0.0)) return fail("workspace_extent must be positive [m]");
+    if (!(max_radius > 0.0)) return fail("max_radius must be positive [m]");
+    if (!(keyframe_motion >= 0.0)) return fail("keyframe_motion must be >= 0 [m]");
+    if (ransac_iterations < 1) return fail("ransac_iterations must be at least 1");
+    if (max_trajectories < 1) return fail("max_trajectories must be at least 1");
+    if (min_observations < 3) return fail("min_observations must be at least 3");
+    if (!(min_rotation_for_poses >= 0.0)) return fail("min_rotation_for_poses must be >= 0 [rad]");
+    return true;
+}
+
+JointFitResult fit_joint(const std::vector<Traj>& child_trajectories_in_parent,
+                         const JointFitConfig& config) {
+    return fit(child_trajectories_in_parent, nullptr, config);
+}
+
+JointFitResult fit_joint(const std::vector<Traj>& child_trajectories_in_parent,
+                         const RigidTrajectory& T_parent_child, const JointFitConfig& config) {
+    return fit(child_trajectories_in_parent, &T_parent_child, config);
+}
+
+}  // namespace articulate::kinematics

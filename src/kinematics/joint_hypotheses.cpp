@@ -1,0 +1,359 @@
+#include "joint_hypotheses.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <optional>
+#include <random>
+
+#include "articulate/core/se3.hpp"
+#include "articulate/kinematics/circle_fit.hpp"
+#include "coaxial_circles.hpp"
+
+namespace articulate::kinematics::detail {
+
+namespace {
+Eigen::Vector3d mean_of(const Traj& t, const std::vector<bool>* mask = nullptr) {
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (size_t k = 0; k < t.size(); ++k)
+        if (t[k].allFinite() && (!mask || (*mask)[k])) {
+            s += t[k];
+            ++n;
+        }
+    return n > 0 ? Eigen::Vector3d(s / n)
+                 : Eigen::Vector3d(Eigen::Vector3d::Constant(std::nan("")));
+}
+
+/// Rigid: every trajectory stays at one point (Katz 2013 Sec. IV-D: "relative motion within
+/// noise").
+}  // namespace
+
+Hypothesis rigid_hypothesis(const Data& d, const JointFitConfig& config, const Density& dens) {
+    Hypothesis h;
+    h.log_lik = 0.0;
+    int inliers = 0;
+    const double thr = config.inlier_threshold;
+    for (const Traj& tk : d.key) {
+        const Traj* t = &tk;
+        // Median-like robust centre: the mean of the points near the plain mean, twice.
+        Eigen::Vector3d c = mean_of(*t);
+        for (int round = 0; round < 2; ++round) {
+            std::vector<bool> near(t->size());
+            bool any = false;
+            for (size_t k = 0; k < t->size(); ++k) {
+                near[k] = (*t)[k].allFinite() && ((*t)[k] - c).norm() <= thr;
+                any = any || near[k];
+            }
+            if (any) c = mean_of(*t, &near);
+        }
+        for (const auto& p : *t) {
+            if (!p.allFinite()) continue;
+            const double e2 = (p - c).squaredNorm();
+            inliers += e2 <= thr * thr ? 1 : 0;
+            h.log_lik += dens.mix(dens.gauss(3, e2));
+        }
+        h.num_params += 3.0;
+    }
+    h.fitness = d.num_obs > 0 ? static_cast<double>(inliers) / d.num_obs : 0.0;
+    return h;
+}
+
+namespace {
+
+/// Perpendicular residuals of every trajectory against direction a; fills the per-trajectory
+/// perpendicular offsets and axial ranges. Returns the number of inliers.
+int prismatic_residuals(const Data& d, const Eigen::Vector3d& a, double thr,
+                        std::vector<std::vector<double>>* e2_out, std::vector<double>* travel_out,
+                        size_t max_trajs = std::numeric_limits<size_t>::max()) {
+    int inliers = 0;
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - a * a.transpose();
+    for (size_t i = 0; i < std::min(d.trajs.size(), max_trajs); ++i) {
+        const Traj& t = d.key[i];
+        Eigen::Vector3d offset = P * mean_of(t);
+        std::vector<double> e2(t.size(), std::nan(""));
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (int round = 0; round < 2; ++round) {
+            Eigen::Vector3d s = Eigen::Vector3d::Zero();
+            int n = 0;
+            for (size_t k = 0; k < t.size(); ++k) {
+                if (!t[k].allFinite()) continue;
+                e2[k] = (P * t[k] - offset).squaredNorm();
+                if (e2[k] <= thr * thr) {
+                    s += P * t[k];
+                    ++n;
+                }
+            }
+            if (n > 0) offset = s / n;
+        }
+        for (size_t k = 0; k < t.size(); ++k) {
+            if (!t[k].allFinite()) continue;
+            e2[k] = (P * t[k] - offset).squaredNorm();
+            if (e2[k] <= thr * thr) {
+                ++inliers;
+                lo = std::min(lo, a.dot(t[k]));
+                hi = std::max(hi, a.dot(t[k]));
+            }
+        }
+        if (e2_out) (*e2_out)[i] = std::move(e2);
+        if (travel_out) (*travel_out)[i] = hi >= lo ? hi - lo : 0.0;
+    }
+    return inliers;
+}
+
+/// Prismatic: RANSAC over directions drawn from pairs of observations of one trajectory, every
+/// trajectory a line with that direction; refined by the principal component of the inliers.
+}  // namespace
+
+Hypothesis prismatic_hypothesis(const Data& d, const JointFitConfig& config, const Density& dens) {
+    Hypothesis h;
+    const double thr = config.inlier_threshold;
+    std::mt19937 rng(static_cast<std::mt19937::result_type>(config.seed + 17));
+    std::uniform_int_distribution<size_t> pick_traj(0, d.trajs.size() - 1);
+    std::uniform_int_distribution<int> pick_frame(0, d.frames - 1);
+    Eigen::Vector3d best_a = Eigen::Vector3d::Zero();
+    int best_count = -1;
+    int needed = config.ransac_iterations;  // adaptive, as in the circle fit
+    constexpr size_t kScoringTrajectories = 6;
+    int scoring_obs = 0;
+    for (size_t i = 0; i < std::min(d.key.size(), kScoringTrajectories); ++i)
+        scoring_obs += count_valid(d.key[i]);
+    for (int it = 0; it < needed; ++it) {
+        const Traj& t = d.key[pick_traj(rng)];
+        const Eigen::Vector3d& p = t[static_cast<size_t>(pick_frame(rng))];
+        const Eigen::Vector3d& q = t[static_cast<size_t>(pick_frame(rng))];
+        if (!p.allFinite() || !q.allFinite() || (q - p).norm() < 2.0 * thr) continue;
+        const Eigen::Vector3d a = (q - p).normalized();
+        // Hypotheses are scored on a few trajectories (they are spread over the child); the
+        // winner is refined and scored on all of them below.
+        const int count = prismatic_residuals(d, a, thr, nullptr, nullptr, kScoringTrajectories);
+        if (count > best_count) {
+            best_count = count;
+            best_a = a;
+            const double w = static_cast<double>(count) / scoring_obs;
+            const double k =
+                w >= 1.0 ? 1.0 : std::ceil(std::log(0.01) / std::log1p(-std::max(w * w, 1e-12)));
+            needed = static_cast<int>(std::min(k, static_cast<double>(config.ransac_iterations)));
+        }
+    }
+    if (best_count < 0) return h;  // nothing moved by more than the noise: no direction
+    std::vector<std::vector<double>> e2(d.trajs.size());
+    std::vector<double> travel(d.trajs.size());
+    Eigen::Vector3d a = best_a;
+    for (int round = 0; round < 2; ++round) {
+        prismatic_residuals(d, a, thr, &e2, &travel);
+        Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+        for (size_t i = 0; i < d.trajs.size(); ++i) {
+            const Traj& t = d.key[i];
+            std::vector<bool> in(t.size());
+            for (size_t k = 0; k < t.size(); ++k) in[k] = t[k].allFinite() && e2[i][k] <= thr * thr;
+            const Eigen::Vector3d m = mean_of(t, &in);
+            if (!m.allFinite()) continue;
+            for (size_t k = 0; k < t.size(); ++k)
+                if (in[k]) S += (t[k] - m) * (t[k] - m).transpose();
+        }
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
+        Eigen::Vector3d next = eig.eigenvectors().col(2).normalized();
+        a = next.dot(a) < 0 ? Eigen::Vector3d(-next) : next;
+    }
+    prismatic_residuals(d, a, thr, &e2, &travel);
+    // Katz 2013: the trajectories of a translating body have about equal length; one that does
+    // not counts against the model entirely.
+    std::vector<double> sorted = travel;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),
+                     sorted.end());
+    const double median_travel = sorted[sorted.size() / 2];
+    h.log_lik = 0.0;
+    int inliers = 0;
+    for (size_t i = 0; i < d.trajs.size(); ++i) {
+        const bool equal_length = std::abs(travel[i] - median_travel) <= 2.0 * thr;
+        for (double e : e2[i]) {
+            if (!std::isfinite(e)) continue;
+            const bool in = equal_length && e <= thr * thr;
+            inliers += in ? 1 : 0;
+            h.log_lik +=
+                dens.mix(equal_length ? dens.latent(travel[i]) + dens.gauss(2, e) : kNegInf);
+        }
+        h.num_params += 2.0;  // the line's perpendicular offset
+    }
+    h.num_params += 2.0;  // the direction
+    h.fitness = static_cast<double>(inliers) / d.num_obs;
+    h.axis = a;
+    h.point = d.centroid;
+    return h;
+}
+
+namespace {
+
+/// Relative motions M_t = T_parent_child(t) * T_parent_child(ref)^-1 of the valid frames after
+/// the first valid one: in the parent frame they carry the child from frame ref to frame t.
+struct RelativeMotions {
+    std::vector<Eigen::Matrix3d> R;
+    std::vector<Eigen::Vector3d> t;
+    double max_angle = 0.0;  ///< [rad]
+};
+
+RelativeMotions relative_motions(const RigidTrajectory* poses) {
+    RelativeMotions m;
+    if (!poses) return m;
+    int ref = -1;
+    for (int t = 0; t < poses->num_frames() && ref < 0; ++t)
+        if (poses->valid[static_cast<size_t>(t)]) ref = t;
+    if (ref < 0) return m;
+    const Pose T_ref_inv = poses->T_camera_body[static_cast<size_t>(ref)].inverse();
+    for (int t = ref + 1; t < poses->num_frames(); ++t) {
+        if (!poses->valid[static_cast<size_t>(t)]) continue;
+        const Pose M = poses->T_camera_body[static_cast<size_t>(t)] * T_ref_inv;
+        m.R.push_back(M.linear());
+        m.t.push_back(M.translation());
+        m.max_angle = std::max(m.max_angle, rotation_angle(M.linear()));
+    }
+    return m;
+}
+
+/// Axis direction from the relative rotations: the principal direction of their rotation vectors.
+Eigen::Vector3d axis_from_rotations(const RelativeMotions& m) {
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (const Eigen::Matrix3d& R : m.R) {
+        const Eigen::Vector3d w = so3_log(R);
+        S += w * w.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
+    return eig.eigenvectors().col(2).normalized();
+}
+
+/// Katz 2013 Sec. IV-D: a circle per trajectory; the axis direction is the consensus of the
+/// circle normals and the axis the line through the consistent circle centres, refined jointly
+/// over all trajectories. Nullopt when no trajectory moved along a circle.
+std::optional<detail::AxisLine> axis_from_circles(const Data& d, const JointFitConfig& config) {
+    const double thr = config.inlier_threshold;
+    std::vector<Circle3> circles;
+    CircleFitConfig cc;
+    cc.ransac_iterations = config.ransac_iterations;
+    cc.inlier_threshold = thr;
+    cc.refine = config.refine;
+    for (size_t i = 0; i < d.trajs.size(); ++i) {
+        cc.seed = config.seed + 31 * i;
+        const CircleFitResult r = fit_circle(d.key[i], cc);
+        // A circle needs an arc beyond the noise, and a radius a hinge can have (max_radius).
+        if (r.ok && r.circle.radius <= config.max_radius &&
+            r.circle.radius * r.arc_angle > 2.0 * thr)
+            circles.push_back(r.circle);
+    }
+    if (circles.empty()) return std::nullopt;
+    // Direction: the normal that most circle normals agree with (10 deg), then their mean.
+    const double cos_tol = std::cos(10.0 * std::numbers::pi / 180.0);
+    size_t best = 0, best_count = 0;
+    for (size_t i = 0; i < circles.size(); ++i) {
+        size_t count = 0;
+        for (const Circle3& c : circles)
+            count += std::abs(c.normal.dot(circles[i].normal)) >= cos_tol;
+        if (count > best_count) {
+            best_count = count;
+            best = i;
+        }
+    }
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    for (const Circle3& c : circles)
+        if (std::abs(c.normal.dot(circles[best].normal)) >= cos_tol)
+            a += c.normal.dot(circles[best].normal) >= 0 ? c.normal : Eigen::Vector3d(-c.normal);
+    a.normalize();
+    // The axis line through the centres: their mean, after dropping centres off the line.
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - a * a.transpose();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (const Circle3& c : circles) p += c.centre;
+    p /= static_cast<double>(circles.size());
+    for (int round = 0; round < 3; ++round) {
+        std::vector<double> dist;
+        for (const Circle3& c : circles) dist.push_back((P * (c.centre - p)).norm());
+        std::vector<double> sorted = dist;
+        std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),
+                         sorted.end());
+        const double gate = std::max(thr, 3.0 * sorted[sorted.size() / 2]);
+        Eigen::Vector3d s = Eigen::Vector3d::Zero();
+        int n = 0;
+        for (size_t i = 0; i < circles.size(); ++i)
+            if (dist[i] <= gate) {
+                s += circles[i].centre;
+                ++n;
+            }
+        if (n > 0) p = s / n;
+    }
+    if (!config.refine) return detail::AxisLine{a, p};
+    return detail::refine_coaxial_circles(d.key, {a, p}, config.noise_sigma,
+                                          config.max_refine_observations, false);
+}
+
+/// Revolute. With the child's relative poses (given, or from three or more features) the axis is
+/// their screw axis: the shared rotation per frame pins short arcs down far better than circles
+/// fitted one by one (30 deg door arcs under Kinect noise: ~2 mm against 3-9 cm axis position
+/// error, docs/kinematics.md). With one or two trajectories, the circles of Katz 2013 Sec. IV-D.
+}  // namespace
+
+Hypothesis revolute_hypothesis(const Data& d, const JointFitConfig& config, const Density& dens,
+                               const RigidTrajectory* poses) {
+    Hypothesis h;
+    const double thr = config.inlier_threshold;
+    const RelativeMotions motions = relative_motions(poses);
+    const bool use_poses =
+        motions.max_angle >= config.min_rotation_for_poses && motions.R.size() >= 2;
+    std::optional<detail::AxisLine> axis;
+    if (!use_poses && motions.R.size() >= 2) return h;  // a rigid child that did not turn
+    if (use_poses) {
+        const Eigen::Vector3d dir = axis_from_rotations(motions);
+        axis =
+            detail::AxisLine{dir, detail::screw_axis_point(motions.R, motions.t, dir, d.centroid)};
+    } else {
+        axis = axis_from_circles(d, config);
+    }
+    if (!axis) return h;
+    const Eigen::Vector3d a = axis->direction, p = axis->point;
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - a * a.transpose();
+
+    // Every trajectory against the common axis: a circle of its own radius and height.
+    h.log_lik = 0.0;
+    int inliers = 0;
+    const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
+    for (const Traj& tk : d.key) {
+        const Traj& t = tk;
+        std::vector<double> rho, hgt, ang;
+        for (const auto& x : t) {
+            if (!x.allFinite()) continue;
+            const Eigen::Vector3d q = x - p;
+            rho.push_back((P * q).norm());
+            hgt.push_back(a.dot(q));
+            ang.push_back(std::atan2(v.dot(q), u.dot(q)));
+        }
+        auto median = [](std::vector<double> x) {
+            std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
+            return x[x.size() / 2];
+        };
+        const double r = median(rho), z = median(hgt);
+        std::vector<double> in_ang;
+        std::vector<double> e2(rho.size());
+        for (size_t k = 0; k < rho.size(); ++k) {
+            e2[k] = std::pow(rho[k] - r, 2) + std::pow(hgt[k] - z, 2);
+            if (e2[k] <= thr * thr) in_ang.push_back(ang[k]);
+        }
+        // Angle swept by the inliers: 2 pi minus the largest gap between their angles.
+        double arc = 0.0;
+        if (in_ang.size() >= 2) {
+            std::sort(in_ang.begin(), in_ang.end());
+            double gap = in_ang.front() + 2.0 * std::numbers::pi - in_ang.back();
+            for (size_t k = 1; k < in_ang.size(); ++k)
+                gap = std::max(gap, in_ang[k] - in_ang[k - 1]);
+            arc = 2.0 * std::numbers::pi - gap;
+        }
+        for (double e : e2) {
+            inliers += e <= thr * thr ? 1 : 0;
+            h.log_lik += dens.mix(dens.latent(r * arc) + dens.gauss(2, e));
+        }
+        h.num_params += 2.0;  // radius and height of the trajectory's circle
+    }
+    h.num_params += 4.0;  // the axis line
+    h.fitness = static_cast<double>(inliers) / d.num_obs;
+    h.axis = a;
+    h.point = p;
+    return h;
+}
+
+}  // namespace articulate::kinematics::detail

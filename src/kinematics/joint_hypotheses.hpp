@@ -1,0 +1,76 @@
+#pragma once
+// Private to the kinematics stage: the joint hypotheses that fit_joint compares (Katz et al.,
+// ICRA 2013, Sec. IV-D) and the observation model their likelihoods share (docs/kinematics.md).
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "articulate/core/trajectory.hpp"
+#include "articulate/kinematics/joint_fit.hpp"
+
+namespace articulate::kinematics::detail {
+
+using Traj = std::vector<Eigen::Vector3d>;
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+/// The trajectories taking part, and the child's centroid at its first observations.
+struct Data {
+    std::vector<const Traj*> trajs;  ///< full trajectories: joint values are tracked in every frame
+    std::vector<Traj> key;           ///< the same at the keyframes only (others NaN): model fitting
+    int frames = 0;
+    int num_obs = 0;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+};
+
+/// One model's fit: its log-likelihood summed over all observations, parameter count, fitness.
+struct Hypothesis {
+    double log_lik = kNegInf;
+    double num_params = 0.0;
+    double fitness = 0.0;
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+inline int count_valid(const Traj& t) {
+    int n = 0;
+    for (const auto& p : t) n += p.allFinite() ? 1 : 0;
+    return n;
+}
+
+/// Log-densities of the observation model (docs/kinematics.md): Gaussian noise sigma per
+/// coordinate, mixed with a uniform outlier density over the workspace cube.
+struct Density {
+    explicit Density(const JointFitConfig& c)
+        : sigma(c.noise_sigma),
+          log_workspace(-3.0 * std::log(c.workspace_extent)),
+          log_inlier_weight(std::log1p(-c.outlier_probability)),
+          log_outlier(std::log(c.outlier_probability) - 3.0 * std::log(c.workspace_extent)) {}
+    /// Gaussian in `dims` dimensions at squared distance e2.
+    double gauss(int dims, double e2) const {
+        return -0.5 * dims * std::log(2.0 * std::numbers::pi * sigma * sigma) -
+               e2 / (2.0 * sigma * sigma);
+    }
+    /// A latent coordinate spread uniformly over `range` [m], blurred by the noise.
+    double latent(double range) const {
+        return -std::log(range + sigma * std::sqrt(2.0 * std::numbers::pi));
+    }
+    double mix(double log_p) const {
+        const double a = log_inlier_weight + log_p, b = log_outlier;
+        const double hi = std::max(a, b);
+        return hi + std::log(std::exp(a - hi) + std::exp(b - hi));
+    }
+    double sigma, log_workspace, log_inlier_weight, log_outlier;
+};
+
+/// Rigid: every trajectory stays at one point (Katz 2013 Sec. IV-D: "relative motion within
+/// noise").
+Hypothesis rigid_hypothesis(const Data& d, const JointFitConfig& config, const Density& dens);
+/// Prismatic: every trajectory a line of one direction, trajectories of about equal length.
+Hypothesis prismatic_hypothesis(const Data& d, const JointFitConfig& config, const Density& dens);
+/// Revolute: the screw axis of the child's poses when given, else circles per trajectory.
+Hypothesis revolute_hypothesis(const Data& d, const JointFitConfig& config, const Density& dens,
+                               const RigidTrajectory* poses);
+
+}  // namespace articulate::kinematics::detail

@@ -1,0 +1,208 @@
+#include "articulate/kinematics/kinematic_structure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace articulate::kinematics {
+
+namespace {
+
+using Traj = std::vector<Eigen::Vector3d>;
+
+int first_valid(const RigidTrajectory& T) {
+    for (int t = 0; t < T.num_frames(); ++t)
+        if (T.valid[static_cast<size_t>(t)]) return t;
+    return -1;
+}
+
+/// The child's feature trajectories in the parent's frame (Katz 2013 Sec. IV-D: relative motion).
+std::vector<Traj> child_in_parent(const FeatureTracks& tracks,
+                                  const std::vector<int>& child_features,
+                                  const RigidTrajectory& T_camera_parent) {
+    const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::nan(""));
+    std::vector<Pose, Eigen::aligned_allocator<Pose>> T_parent_camera;
+    for (const Pose& T : T_camera_parent.T_camera_body) T_parent_camera.push_back(T.inverse());
+    std::vector<Traj> out;
+    out.reserve(child_features.size());
+    for (int f : child_features) {
+        Traj traj(static_cast<size_t>(tracks.num_frames()), nan);
+        for (int t = 0; t < tracks.num_frames(); ++t) {
+            const TrackObservation& o = tracks.at(f, t);
+            if (o.has_point && T_camera_parent.valid[static_cast<size_t>(t)])
+                traj[static_cast<size_t>(t)] =
+                    T_parent_camera[static_cast<size_t>(t)] * o.point.cast<double>();
+        }
+        out.push_back(std::move(traj));
+    }
+    return out;
+}
+
+RigidTrajectory relative_poses(const RigidTrajectory& T_camera_parent,
+                               const RigidTrajectory& T_camera_child) {
+    RigidTrajectory rel;
+    for (int t = 0; t < T_camera_parent.num_frames(); ++t) {
+        const bool ok = T_camera_parent.valid[static_cast<size_t>(t)] &&
+                        T_camera_child.valid[static_cast<size_t>(t)];
+        rel.push_back(ok ? Pose(T_camera_parent.T_camera_body[static_cast<size_t>(t)].inverse() *
+                                T_camera_child.T_camera_body[static_cast<size_t>(t)])
+                         : Pose::Identity(),
+                      ok);
+    }
+    return rel;
+}
+
+/// A joint in the model's convention: axis and origin moved from the parent's frame into the
+/// camera frame of frame 0 (the parent's first valid pose when frame 0 is missing).
+Joint to_model_joint(int parent, int child, const JointFitResult& fit,
+                     const RigidTrajectory& T_camera_parent) {
+    Joint j;
+    j.parent = parent;
+    j.child = child;
+    j.type = fit.type;
+    j.confidence = fit.confidence;
+    j.probabilities = fit.probabilities;
+    j.values = fit.values;
+    const int ref = first_valid(T_camera_parent);
+    const Pose T =
+        ref >= 0 ? T_camera_parent.T_camera_body[static_cast<size_t>(ref)] : Pose::Identity();
+    j.axis = (T.linear() * fit.axis).normalized();
+    j.origin = T * fit.origin;
+    if ((j.type == JointType::Revolute || j.type == JointType::Prismatic) && !j.values.empty()) {
+        const auto [lo, hi] = std::minmax_element(j.values.begin(), j.values.end());
+        j.limits = std::array<double, 2>{*lo, *hi};
+    }
+    return j;
+}
+
+}  // namespace
+
+bool KinematicsConfig::is_valid(std::string* why) const {
+    if (!joint.is_valid(why)) return false;
+    if (min_features < 1) {
+        if (why) *why = "min_features must be at least 1";
+        return false;
+    }
+    if (!(min_connected_probability >= 0.0 && min_connected_probability <= 1.0)) {
+        if (why) *why = "min_connected_probability must lie in [0, 1]";
+        return false;
+    }
+    return true;
+}
+
+KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vector<int>& labels,
+                                     const std::vector<RigidTrajectory>& T_camera_body,
+                                     const KinematicsConfig& config) {
+    KinematicsResult result;
+    if (std::string why; !config.is_valid(&why)) {
+        result.message = "invalid config: " + why;
+        return result;
+    }
+    if (static_cast<int>(labels.size()) != tracks.num_features()) {
+        result.message = "labels and tracks differ in the number of features";
+        return result;
+    }
+    const int B = static_cast<int>(T_camera_body.size());
+    for (const RigidTrajectory& T : T_camera_body)
+        if (T.num_frames() != tracks.num_frames()) {
+            result.message = "a body trajectory and the tracks differ in the number of frames";
+            return result;
+        }
+    std::vector<std::vector<int>> members(static_cast<size_t>(B));
+    for (int f = 0; f < tracks.num_features(); ++f) {
+        const int b = labels[static_cast<size_t>(f)];
+        if (b >= 0 && b < B) members[static_cast<size_t>(b)].push_back(f);
+    }
+    for (int b = 0; b < B; ++b) {
+        Body body;
+        body.id = b;
+        body.name = b == 0 ? "static" : "body_" + std::to_string(b);
+        body.num_features = static_cast<int>(members[static_cast<size_t>(b)].size());
+        body.trajectory = T_camera_body[static_cast<size_t>(b)];
+        result.model.bodies.push_back(std::move(body));
+    }
+    auto usable = [&](int b) {
+        return static_cast<int>(members[static_cast<size_t>(b)].size()) >= config.min_features &&
+               first_valid(T_camera_body[static_cast<size_t>(b)]) >= 0;
+    };
+    // Joint hypotheses, fitted on demand per ordered (parent, child) pair.
+    std::map<std::pair<int, int>, size_t> fitted;
+    auto fit_pair = [&](int parent, int child) -> const JointFitResult& {
+        const auto key = std::make_pair(parent, child);
+        if (auto it = fitted.find(key); it != fitted.end()) return result.pairs[it->second];
+        const auto& Tp = T_camera_body[static_cast<size_t>(parent)];
+        const auto& Tc = T_camera_body[static_cast<size_t>(child)];
+        result.pairs.push_back(
+            fit_joint(child_in_parent(tracks, members[static_cast<size_t>(child)], Tp),
+                      relative_poses(Tp, Tc), config.joint));
+        result.pair_ids.push_back(key);
+        fitted[key] = result.pairs.size() - 1;
+        return result.pairs.back();
+    };
+    // Edge weight: the log Bayes factor of the best connected type over "disconnected",
+    // (BIC_disconnected - BIC_best) / 2, so that between equally likely explanations the simpler
+    // joint wins (a handle is rigid on its door rather than revolute on the frame).
+    auto connected_weight = [&](const JointFitResult& r) {
+        const double none = -std::numeric_limits<double>::infinity();
+        if (!r.ok ||
+            1.0 - r.probabilities[JointType::Disconnected] < config.min_connected_probability)
+            return none;
+        double best = std::numeric_limits<double>::infinity();
+        for (JointType t : {JointType::Rigid, JointType::Prismatic, JointType::Revolute})
+            if (r.fitness[static_cast<size_t>(t)] >= config.joint.min_fitness)
+                best = std::min(best, r.bic[static_cast<size_t>(t)]);
+        return std::isfinite(best)
+                   ? 0.5 * (r.bic[static_cast<size_t>(JointType::Disconnected)] - best)
+                   : none;
+    };
+    std::vector<double> weight(static_cast<size_t>(B * B),
+                               -std::numeric_limits<double>::infinity());
+    for (int a = 0; a < B; ++a)
+        for (int b = a + 1; b < B; ++b)
+            if (usable(a) && usable(b))
+                weight[static_cast<size_t>(a * B + b)] = weight[static_cast<size_t>(b * B + a)] =
+                    connected_weight(fit_pair(a, b));
+
+    // Prim's maximum spanning tree from body 0 (Katz 2013 Sec. IV-E); a body nothing connects to
+    // hangs from body 0 by a disconnected joint, and its own component grows from it.
+    std::vector<bool> in_tree(static_cast<size_t>(B), false);
+    in_tree[0] = true;
+    for (int added = 1; added < B; ++added) {
+        int best_u = -1, best_v = -1;
+        double best_w = -std::numeric_limits<double>::infinity();
+        for (int u = 0; u < B; ++u) {
+            if (!in_tree[static_cast<size_t>(u)]) continue;
+            for (int v = 0; v < B; ++v)
+                if (!in_tree[static_cast<size_t>(v)] &&
+                    weight[static_cast<size_t>(u * B + v)] > best_w) {
+                    best_w = weight[static_cast<size_t>(u * B + v)];
+                    best_u = u;
+                    best_v = v;
+                }
+        }
+        if (best_v >= 0) {
+            const JointFitResult& r = fit_pair(best_u, best_v);
+            result.model.joints.push_back(
+                to_model_joint(best_u, best_v, r, T_camera_body[static_cast<size_t>(best_u)]));
+        } else {
+            int v = 1;
+            while (in_tree[static_cast<size_t>(v)]) ++v;
+            JointFitResult r;
+            if (usable(0) && usable(v)) r = fit_pair(0, v);
+            r.type = JointType::Disconnected;
+            if (!r.ok) r.probabilities[JointType::Disconnected] = 1.0;
+            r.confidence = r.probabilities[JointType::Disconnected];
+            r.values.assign(static_cast<size_t>(tracks.num_frames()), 0.0);
+            result.model.joints.push_back(to_model_joint(0, v, r, T_camera_body[0]));
+            best_v = v;
+        }
+        in_tree[static_cast<size_t>(best_v)] = true;
+    }
+    std::string why;
+    result.ok = result.model.is_tree(&why);
+    result.message = result.ok ? "ok" : "internal error: not a tree: " + why;
+    return result;
+}
+
+}  // namespace articulate::kinematics

@@ -1,0 +1,1 @@
+articulate_add_stage(motion DEPS articulate::core Eigen3::Eigen)

@@ -1,0 +1,226 @@
+// fit_joint on exact synthetic joint motion (parameters to 1e-9), with Kinect-style noise
+// (stated bounds), without motion, with free motion, and on unusable input.
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <random>
+
+#include "articulate/kinematics/joint_fit.hpp"
+#include "synthetic.hpp"
+
+namespace articulate::kinematics {
+namespace {
+
+using test::kDeg;
+using test::Traj;
+using Motion = std::vector<Pose, Eigen::aligned_allocator<Pose>>;
+
+/// Exact data: the model selection is told the noise is 1 mm, so that a 20 deg arc at 0.4 m
+/// (sagitta 6 mm) is evidence of a circle. (With the Kinect default of 5 mm, 50 points on that
+/// arc are rightly not enough to rule out a straight line.)
+JointFitConfig exact_config() {
+    JointFitConfig c;
+    c.noise_sigma = 0.001;
+    c.inlier_threshold = 0.003;
+    c.keyframe_motion = 0.001;
+    return c;
+}
+
+double sum(const JointTypeProbabilities& p) { return std::accumulate(p.p.begin(), p.p.end(), 0.0); }
+
+Motion revolute_motion(const Eigen::Vector3d& a, const Eigen::Vector3d& p,
+                       const std::vector<double>& angles) {
+    Motion m;
+    for (double q : angles) m.push_back(test::rotation_about(a, p, q));
+    return m;
+}
+
+void expect_values(const std::vector<double>& got, const std::vector<double>& truth, double tol) {
+    ASSERT_EQ(got.size(), truth.size());
+    for (size_t t = 0; t < truth.size(); ++t) EXPECT_NEAR(got[t], truth[t], tol) << "frame " << t;
+}
+
+TEST(JointFit, RevoluteSingleTrajectoryExact) {
+    const Eigen::Vector3d a = Eigen::Vector3d(0.1, 1.0, 0.05).normalized(), p(0.2, 0.0, 1.8);
+    const Eigen::Vector3d x0 = p + 0.4 * a.unitOrthogonal();
+    for (double span : {20.0, 45.0, 90.0}) {
+        const auto angles = test::linspace(0.0, span * kDeg, 50);
+        const auto trajs = test::apply_motion({x0}, revolute_motion(a, p, angles));
+        const JointFitResult r = fit_joint(trajs, exact_config());
+        ASSERT_TRUE(r.ok) << r.message;
+        EXPECT_EQ(r.type, JointType::Revolute) << span;
+        EXPECT_LT(test::axis_angle_deg(r.axis, a) * kDeg, 1e-9);
+        EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 1e-9);
+        EXPECT_LT((r.origin - (p + a.dot(x0 - p) * a)).norm(), 1e-9);  // axis point nearest x0
+        EXPECT_NEAR(r.radius, 0.4, 1e-9);
+        EXPECT_NEAR(r.travel, 0.4 * span * kDeg, 1e-9);
+        expect_values(r.values, angles, 1e-9);
+        EXPECT_NEAR(sum(r.probabilities), 1.0, 1e-12);
+        EXPECT_DOUBLE_EQ(r.confidence, r.probabilities[JointType::Revolute]);
+    }
+}
+
+TEST(JointFit, RevoluteDoorFeaturesExact) {
+    // A door 0.5 m wide, 0.7 m high, hinged on a vertical (camera -y) axis 2 m away.
+    std::mt19937 rng(4);
+    const Eigen::Vector3d a = -Eigen::Vector3d::UnitY(), p(-0.3, 0.0, 2.0);
+    const auto features =
+        test::patch(p + Eigen::Vector3d(0.05, -0.35, 0.0), {0.5, 0, 0}, {0, 0.7, 0}, 30, rng);
+    const auto angles = test::linspace(0.0, 40.0 * kDeg, 60);
+    const JointFitResult r =
+        fit_joint(test::apply_motion(features, revolute_motion(a, p, angles)), JointFitConfig{});
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.type, JointType::Revolute);
+    EXPECT_GT(r.confidence, 0.99);
+    EXPECT_LT(test::axis_angle_deg(r.axis, a) * kDeg, 1e-9);
+    EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 1e-9);
+    EXPECT_EQ(r.num_trajectories, JointFitConfig{}.max_trajectories);
+    expect_values(r.values, angles, 1e-9);
+}
+
+TEST(JointFit, PrismaticExact) {
+    std::mt19937 rng(6);
+    const Eigen::Vector3d a = Eigen::Vector3d(0.2, 0.1, -1.0).normalized();
+    const auto features = test::patch({-0.2, 0.1, 1.6}, {0.4, 0, 0}, {0, 0.1, 0.05}, 15, rng);
+    const auto q = test::linspace(0.0, 0.3, 40);
+    Motion m;
+    for (double s : q) m.push_back(test::translation_along(a, s));
+    const JointFitResult r = fit_joint(test::apply_motion(features, m), JointFitConfig{});
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.type, JointType::Prismatic);
+    EXPECT_LT(test::axis_angle_deg(r.axis, a) * kDeg, 1e-9);
+    EXPECT_GT(r.axis.dot(a), 0.0);  // the largest excursion is positive
+    EXPECT_NEAR(r.travel, 0.3, 1e-9);
+    expect_values(r.values, q, 1e-9);
+}
+
+TEST(JointFit, NoMotionIsRigid) {
+    std::mt19937 rng(8);
+    const auto features = test::patch({-0.2, -0.2, 1.8}, {0.4, 0, 0}, {0, 0.4, 0}, 20, rng);
+    const auto exact = test::apply_motion(features, Motion(50, Pose::Identity()));
+    const JointFitResult r = fit_joint(exact, JointFitConfig{});
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.type, JointType::Rigid);
+    EXPECT_GT(r.confidence, 0.99);
+    for (double v : r.values) EXPECT_EQ(v, 0.0);
+    // With Kinect depth quantisation and jitter the body still does not move: rigid.
+    for (int seed = 0; seed < 3; ++seed) {
+        std::mt19937 noise(static_cast<unsigned>(seed));
+        const JointFitResult n = fit_joint(test::kinect_measure(exact, noise), JointFitConfig{});
+        EXPECT_EQ(n.type, JointType::Rigid) << seed;
+        EXPECT_NEAR(sum(n.probabilities), 1.0, 1e-12);
+    }
+    // A single point at rest (a 3-column log without motion).
+    std::mt19937 noise(9);
+    const JointFitResult one = fit_joint(test::kinect_measure({exact[0]}, noise), JointFitConfig{});
+    EXPECT_EQ(one.type, JointType::Rigid);
+}
+
+TEST(JointFit, RevoluteUnderKinectNoiseWithinTargets) {
+    // Targets of the project: axis angle error < 2 deg, axis position error < 1 cm for doors
+    // opened 30-60 deg at 1.8-2.2 m, 30 features, 60 frames, Kinect-style depth quantisation.
+    const Eigen::Vector3d a = Eigen::Vector3d(0.05, -1.0, 0.02).normalized(), p(-0.3, 0.0, 2.0);
+    for (double span : {30.0, 60.0}) {
+        for (unsigned seed = 1; seed <= 3; ++seed) {
+            std::mt19937 rng(seed);
+            const auto features = test::patch(p + Eigen::Vector3d(0.05, -0.35, 0.0), {0.5, 0, 0},
+                                              {0, 0.7, 0}, 30, rng);
+            const auto trajs = test::kinect_measure(
+                test::apply_motion(features,
+                                   revolute_motion(a, p, test::linspace(0.0, span * kDeg, 60))),
+                rng);
+            const JointFitResult r = fit_joint(trajs, JointFitConfig{});
+            ASSERT_EQ(r.type, JointType::Revolute) << span << " " << seed;
+            Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+            for (const auto& f : features) centroid += f;
+            centroid /= static_cast<double>(features.size());
+            EXPECT_LT(test::axis_angle_deg(r.axis, a), 2.0) << span << " " << seed;
+            EXPECT_LT(test::axis_position_error(p, a, r.origin, r.axis, centroid), 0.01)
+                << span << " " << seed;
+            EXPECT_NEAR(r.values.back(), span * kDeg, 2.0 * kDeg);
+        }
+    }
+}
+
+TEST(JointFit, PrismaticUnderKinectNoiseWithinTargets) {
+    // A drawer pulled 25 cm towards the camera (along the depth, where quantisation is worst).
+    const Eigen::Vector3d a = Eigen::Vector3d(0.1, 0.05, -1.0).normalized();
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+        std::mt19937 rng(seed);
+        const auto features = test::patch({-0.2, 0.1, 1.9}, {0.4, 0, 0}, {0, 0.12, 0}, 30, rng);
+        Motion m;
+        for (double s : test::linspace(0.0, 0.25, 60)) m.push_back(test::translation_along(a, s));
+        const JointFitResult r =
+            fit_joint(test::kinect_measure(test::apply_motion(features, m), rng), JointFitConfig{});
+        ASSERT_EQ(r.type, JointType::Prismatic) << seed;
+        EXPECT_LT(test::axis_angle_deg(r.axis, a), 2.0) << seed;
+        EXPECT_NEAR(r.travel, 0.25, 0.02) << seed;
+    }
+}
+
+TEST(JointFit, PosesGiveAxisAndValues) {
+    // 7-column logs: the handle's full pose. The axis comes from the relative rotations.
+    const Eigen::Vector3d a = Eigen::Vector3d(0.3, 0.1, 1.0).normalized(), p(0.5, -0.4, -0.2);
+    const auto angles = test::linspace(0.0, 70.0 * kDeg, 30);
+    RigidTrajectory poses;
+    Pose T0 = Pose::Identity();
+    T0.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    T0.translation() = p + 0.35 * a.unitOrthogonal();
+    std::vector<Eigen::Vector3d> positions;
+    for (double q : angles) {
+        poses.push_back(test::rotation_about(a, p, q) * T0);
+        positions.push_back(poses.T_camera_body.back().translation());
+    }
+    const JointFitResult r = fit_joint({positions}, poses, JointFitConfig{});
+    ASSERT_EQ(r.type, JointType::Revolute);
+    EXPECT_LT(test::axis_angle_deg(r.axis, a) * kDeg, 1e-9);
+    EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 1e-9);
+    expect_values(r.values, angles, 1e-9);
+}
+
+TEST(JointFit, FreeMotionIsDisconnected) {
+    std::mt19937 rng(12);
+    std::normal_distribution<double> n(0.0, 1.0);
+    const auto features = test::patch({-0.1, -0.1, 1.5}, {0.2, 0, 0}, {0, 0.2, 0.05}, 12, rng);
+    Motion m{Pose::Identity()};
+    for (int t = 1; t < 40; ++t)  // a tumbling random walk, as when a box is pushed and topples
+        m.push_back(m.back() * se3_exp((Vector6d() << 0.02 * n(rng), 0.02 * n(rng), 0.02 * n(rng),
+                                        0.15 * n(rng), 0.15 * n(rng), 0.15 * n(rng))
+                                           .finished()));
+    const JointFitResult r = fit_joint(test::apply_motion(features, m), JointFitConfig{});
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.type, JointType::Disconnected);
+    EXPECT_NEAR(sum(r.probabilities), 1.0, 1e-12);
+}
+
+TEST(JointFit, UnusableInputReportsWhy) {
+    const JointFitResult empty = fit_joint({}, JointFitConfig{});
+    EXPECT_FALSE(empty.ok);
+    EXPECT_FALSE(empty.message.empty());
+    const Traj nan(10, Eigen::Vector3d::Constant(std::nan("")));
+    EXPECT_FALSE(fit_joint({nan, nan}, JointFitConfig{}).ok);
+    const Traj two{{0, 0, 1}, {0.1, 0, 1}};
+    EXPECT_FALSE(fit_joint({two}, JointFitConfig{}).ok);
+    JointFitConfig bad;
+    bad.min_fitness = 1.5;
+    const JointFitResult r = fit_joint({Traj(5, Eigen::Vector3d(0, 0, 1))}, bad);
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.message.find("min_fitness"), std::string::npos);
+}
+
+TEST(JointFit, Deterministic) {
+    std::mt19937 rng(3);
+    const Eigen::Vector3d a = Eigen::Vector3d::UnitY(), p(0.0, 0.0, 2.0);
+    const auto features = test::patch({0.05, -0.3, 2.0}, {0.4, 0, 0}, {0, 0.6, 0}, 20, rng);
+    const auto trajs = test::kinect_measure(
+        test::apply_motion(features, revolute_motion(a, p, test::linspace(0.0, 0.6, 40))), rng);
+    const JointFitResult x = fit_joint(trajs, JointFitConfig{}),
+                         y = fit_joint(trajs, JointFitConfig{});
+    EXPECT_EQ(x.axis, y.axis);
+    EXPECT_EQ(x.origin, y.origin);
+    EXPECT_EQ(x.values, y.values);
+    EXPECT_EQ(x.probabilities.p, y.probabilities.p);
+}
+
+}  // namespace
+}  // namespace articulate::kinematics

@@ -1,0 +1,197 @@
+// estimate_kinematics on a synthetic scene with known joints, seen by a static and by a moving
+// camera: body poses from motion::estimate_body_poses, then the joint tree.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "articulate/kinematics/kinematic_structure.hpp"
+#include "articulate/motion/body_poses.hpp"
+#include "synthetic.hpp"
+
+namespace articulate::kinematics {
+namespace {
+
+using test::kDeg;
+
+/// World: 0 static frame, 1 door (revolute), 2 drawer (prismatic), 3 handle fixed on the door,
+/// 4 a box tumbling freely. Points in the world are seen through T_camera_world(t).
+struct Scene {
+    FeatureTracks tracks;
+    std::vector<int> labels;
+    Eigen::Vector3d door_axis = -Eigen::Vector3d::UnitY(), door_point{-0.4, 0.0, 2.0};
+    Eigen::Vector3d drawer_axis = Eigen::Vector3d(0.0, 0.1, -1.0).normalized();
+    std::vector<double> door_angle, drawer_travel;
+    Pose T_camera_world0 = Pose::Identity();
+};
+
+Scene make_scene(int frames, bool moving_camera) {
+    Scene s;
+    std::mt19937 rng(21);
+    std::normal_distribution<double> n(0.0, 1.0);
+    std::vector<std::vector<Eigen::Vector3d>> parts{
+        test::patch({-0.8, -0.6, 2.4}, {1.6, 0, 0}, {0, 1.2, 0.1}, 40, rng),      // static
+        test::patch({-0.35, -0.35, 2.0}, {0.45, 0, 0}, {0, 0.5, 0}, 30, rng),     // door
+        test::patch({0.2, 0.2, 1.95}, {0.35, 0, 0}, {0, 0.1, 0.02}, 20, rng),     // drawer
+        test::patch({-0.05, 0.16, 1.97}, {0.08, 0, 0}, {0, 0.03, 0.02}, 8, rng),  // handle
+        test::patch({0.4, -0.5, 1.6}, {0.1, 0, 0}, {0, 0.1, 0.1}, 10, rng)};      // box
+    s.door_angle = test::linspace(0.0, 50.0 * kDeg, frames);
+    s.drawer_travel = test::linspace(0.0, 0.2, frames);
+    Pose box = Pose::Identity();
+    for (size_t b = 0; b < parts.size(); ++b)
+        for (size_t i = 0; i < parts[b].size(); ++i) {
+            s.tracks.add_feature();
+            s.labels.push_back(static_cast<int>(b));
+        }
+    for (int t = 0; t < frames; ++t) {
+        s.tracks.add_frame();
+        Pose C = Pose::Identity();
+        if (moving_camera) {
+            C.linear() =
+                Eigen::AngleAxisd(0.1 + 0.004 * t, Eigen::Vector3d(0.2, 1.0, 0.1).normalized())
+                    .toRotationMatrix();
+            C.translation() =
+                Eigen::Vector3d(0.05 + 0.002 * t, -0.01 * std::sin(0.1 * t), 0.001 * t);
+        }
+        if (t == 0) s.T_camera_world0 = C;
+        const std::vector<Pose, Eigen::aligned_allocator<Pose>> M{
+            Pose::Identity(),
+            test::rotation_about(s.door_axis, s.door_point, s.door_angle[static_cast<size_t>(t)]),
+            test::translation_along(s.drawer_axis, s.drawer_travel[static_cast<size_t>(t)]),
+            test::rotation_about(s.door_axis, s.door_point, s.door_angle[static_cast<size_t>(t)]),
+            box};
+        int f = 0;
+        for (size_t b = 0; b < parts.size(); ++b)
+            for (const auto& x : parts[b]) {
+                TrackObservation& o = s.tracks.at(f++, t);
+                o.seen = o.has_point = true;
+                o.point = (C * M[b] * x).cast<float>();
+            }
+        box = box * se3_exp((Vector6d() << 0.02 * n(rng), 0.02 * n(rng), 0.02 * n(rng),
+                             0.2 * n(rng), 0.2 * n(rng), 0.2 * n(rng))
+                                .finished());
+    }
+    return s;
+}
+
+const Joint* joint_of(const KinematicModel& m, int child) {
+    for (const Joint& j : m.joints)
+        if (j.child == child) return &j;
+    return nullptr;
+}
+
+void check_scene(bool moving_camera) {
+    const Scene s = make_scene(40, moving_camera);
+    const auto poses =
+        motion::estimate_body_poses(s.tracks, s.labels, 5, motion::BodyPosesConfig{});
+    const KinematicsResult r =
+        estimate_kinematics(s.tracks, s.labels, poses.T_camera_body, KinematicsConfig{});
+    ASSERT_TRUE(r.ok) << r.message;
+    ASSERT_TRUE(r.model.is_tree());
+    ASSERT_EQ(r.model.bodies.size(), 5u);
+    ASSERT_EQ(r.model.joints.size(), 4u);
+    EXPECT_EQ(r.pairs.size(), r.pair_ids.size());
+
+    const Joint* door = joint_of(r.model, 1);
+    ASSERT_TRUE(door);
+    EXPECT_EQ(door->parent, 0);
+    EXPECT_EQ(door->type, JointType::Revolute);
+    const Eigen::Vector3d a_cam = s.T_camera_world0.linear() * s.door_axis;
+    const Eigen::Vector3d p_cam = s.T_camera_world0 * s.door_point;
+    // Feature points are stored as float: about 1e-7 relative precision.
+    EXPECT_LT(test::axis_angle_deg(door->axis, a_cam), 1e-3);
+    EXPECT_LT(test::line_distance(door->origin, door->axis, p_cam, a_cam), 1e-5);
+    ASSERT_EQ(door->values.size(), 40u);
+    for (size_t t = 0; t < 40; ++t) EXPECT_NEAR(door->values[t], s.door_angle[t], 1e-5);
+    ASSERT_TRUE(door->limits);
+    EXPECT_NEAR((*door->limits)[1], 50.0 * kDeg, 1e-5);
+
+    const Joint* drawer = joint_of(r.model, 2);
+    ASSERT_TRUE(drawer);
+    EXPECT_EQ(drawer->parent, 0);
+    EXPECT_EQ(drawer->type, JointType::Prismatic);
+    EXPECT_LT(test::axis_angle_deg(drawer->axis, s.T_camera_world0.linear() * s.drawer_axis), 1e-3);
+    for (size_t t = 0; t < 40; ++t) EXPECT_NEAR(drawer->values[t], s.drawer_travel[t], 1e-5);
+
+    const Joint* handle = joint_of(r.model, 3);
+    ASSERT_TRUE(handle);
+    EXPECT_EQ(handle->parent, 1);  // rigid on the door: simpler than revolute on the frame
+    EXPECT_EQ(handle->type, JointType::Rigid);
+
+    const Joint* box = joint_of(r.model, 4);
+    ASSERT_TRUE(box);
+    EXPECT_EQ(box->parent, 0);
+    EXPECT_EQ(box->type, JointType::Disconnected);
+    for (const Joint& j : r.model.joints) {
+        double p = 0.0;
+        for (double x : j.probabilities.p) p += x;
+        EXPECT_NEAR(p, 1.0, 1e-9);
+    }
+}
+
+TEST(KinematicStructure, StaticCamera) { check_scene(false); }
+TEST(KinematicStructure, MovingCamera) { check_scene(true); }
+
+TEST(KinematicStructure, KinectNoiseWithinTargets) {
+    // The project's targets on Kinect-style data: axis angle error < 2 deg, revolute axis
+    // position error < 1 cm (depth quantised to 1/8 px disparity: ~1.2 cm steps at 2 m).
+    for (unsigned seed = 1; seed <= 2; ++seed) {
+        Scene s = make_scene(60, false);
+        std::mt19937 rng(seed);
+        for (int f = 0; f < s.tracks.num_features(); ++f)
+            for (int t = 0; t < s.tracks.num_frames(); ++t) {
+                TrackObservation& o = s.tracks.at(f, t);
+                o.point = test::kinect_measure(o.point.cast<double>(), rng).cast<float>();
+            }
+        const auto poses = motion::estimate_body_poses(s.tracks, s.labels, 5, motion::BodyPosesConfig{});
+        const KinematicsResult r = estimate_kinematics(s.tracks, s.labels, poses.T_camera_body, KinematicsConfig{});
+        ASSERT_TRUE(r.ok) << r.message;
+        const Joint* door = joint_of(r.model, 1);
+        ASSERT_TRUE(door);
+        ASSERT_EQ(door->type, JointType::Revolute) << seed;
+        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+        for (int f = 0; f < s.tracks.num_features(); ++f)
+            if (s.labels[static_cast<size_t>(f)] == 1) centroid += s.tracks.at(f, 0).point.cast<double>() / 30.0;
+        EXPECT_LT(test::axis_angle_deg(door->axis, s.door_axis), 2.0) << seed;
+        EXPECT_LT(test::axis_position_error(s.door_point, s.door_axis, door->origin, door->axis, centroid), 0.01) << seed;
+        EXPECT_NEAR(door->values.back(), 50.0 * kDeg, 2.0 * kDeg);
+        const Joint* drawer = joint_of(r.model, 2);
+        ASSERT_TRUE(drawer);
+        ASSERT_EQ(drawer->type, JointType::Prismatic) << seed;
+        EXPECT_LT(test::axis_angle_deg(drawer->axis, s.drawer_axis), 2.0) << seed;
+        EXPECT_NEAR(drawer->values.back(), 0.2, 0.01);
+        std::cout << "seed " << seed << ": door axis " << test::axis_angle_deg(door->axis, s.door_axis)
+                  << " deg, position "
+                  << test::axis_position_error(s.door_point, s.door_axis, door->origin, door->axis, centroid)
+                  << " m; drawer axis " << test::axis_angle_deg(drawer->axis, s.drawer_axis) << " deg\n";
+    }
+}
+
+TEST(KinematicStructure, BodyWithoutFeaturesHangsDisconnected) {
+    Scene s = make_scene(10, false);
+    std::vector<int> labels = s.labels;
+    for (int& l : labels)
+        if (l >= 2) l = -1;  // only the static body and the door remain
+    const auto poses = motion::estimate_body_poses(s.tracks, labels, 3, motion::BodyPosesConfig{});
+    const KinematicsResult r =
+        estimate_kinematics(s.tracks, labels, poses.T_camera_body, KinematicsConfig{});
+    ASSERT_TRUE(r.ok) << r.message;
+    const Joint* empty = joint_of(r.model, 2);
+    ASSERT_TRUE(empty);
+    EXPECT_EQ(empty->parent, 0);
+    EXPECT_EQ(empty->type, JointType::Disconnected);
+    EXPECT_EQ(empty->confidence, 1.0);
+}
+
+TEST(KinematicStructure, BadInputReportsWhy) {
+    const Scene s = make_scene(5, false);
+    const KinematicsResult r = estimate_kinematics(s.tracks, {0, 1}, {}, KinematicsConfig{});
+    EXPECT_FALSE(r.ok);
+    EXPECT_FALSE(r.message.empty());
+    std::vector<RigidTrajectory> short_traj(2);
+    const KinematicsResult r2 =
+        estimate_kinematics(s.tracks, s.labels, short_traj, KinematicsConfig{});
+    EXPECT_FALSE(r2.ok);
+}
+
+}  // namespace
+}  // namespace articulate::kinematics

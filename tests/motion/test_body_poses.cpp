@@ -1,0 +1,110 @@
+// estimate_body_poses on synthetic tracks whose body motions are known exactly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "articulate/motion/body_poses.hpp"
+
+namespace articulate::motion {
+namespace {
+
+/// Body 0 static, body 1 rotating about a vertical axis and translating; features of body 1
+/// numbered from 20; feature 40 unassigned; feature 41 of body 1 appears only from frame 4.
+struct Scene {
+    FeatureTracks tracks;
+    std::vector<int> labels;
+    std::vector<Pose, Eigen::aligned_allocator<Pose>> motion;  ///< body 1: M_t, p_t = M_t p_0
+};
+
+Scene make_scene(int frames) {
+    Scene s;
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> u(-0.15, 0.15);
+    std::vector<Eigen::Vector3d> p0;
+    for (int i = 0; i < 42; ++i) {
+        s.tracks.add_feature();
+        p0.emplace_back(u(rng) + (i >= 20 ? 0.4 : 0.0), u(rng), 1.8 + u(rng));
+        s.labels.push_back(i < 20 ? 0 : (i < 40 ? 1 : (i == 40 ? -1 : 1)));
+    }
+    for (int t = 0; t < frames; ++t) {
+        s.tracks.add_frame();
+        Pose M = Pose::Identity();
+        M.linear() = Eigen::AngleAxisd(0.02 * t, Eigen::Vector3d(0.1, 1.0, 0.2).normalized())
+                         .toRotationMatrix();
+        M.translation() = Eigen::Vector3d(0.003 * t, -0.001 * t, 0.002 * t);
+        s.motion.push_back(M);
+        for (int i = 0; i < 42; ++i) {
+            if (i == 41 && t < 4) continue;
+            const Eigen::Vector3d p = s.labels[static_cast<size_t>(i)] == 1
+                                          ? Eigen::Vector3d(M * p0[static_cast<size_t>(i)])
+                                          : p0[static_cast<size_t>(i)];
+            TrackObservation& o = s.tracks.at(i, t);
+            o.seen = o.has_point = true;
+            o.point = p.cast<float>();
+        }
+    }
+    return s;
+}
+
+TEST(BodyPoses, RecoversExactMotion) {
+    const Scene s = make_scene(12);
+    const BodyPosesResult r = estimate_body_poses(s.tracks, s.labels, 2, BodyPosesConfig{});
+    ASSERT_EQ(r.T_camera_body.size(), 2u);
+    EXPECT_EQ(r.num_features[0], 20);
+    EXPECT_EQ(r.num_features[1], 21);
+    // Frame 0 puts the body frame at its features' centroid, camera-aligned.
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int i = 20; i < 40; ++i) c += s.tracks.at(i, 0).point.cast<double>();
+    c /= 20.0;
+    const RigidTrajectory& T1 = r.T_camera_body[1];
+    EXPECT_LT((T1.T_camera_body[0].translation() - c).norm(), 1e-6);  // float storage of points
+    EXPECT_LT(rotation_angle(T1.T_camera_body[0].linear()), 1e-12);
+    for (int t = 0; t < 12; ++t) {
+        ASSERT_TRUE(T1.valid[static_cast<size_t>(t)]);
+        // The camera-frame motion of body 1 relative to frame 0: T(t) T(0)^-1 = M_t.
+        const Pose M = T1.T_camera_body[static_cast<size_t>(t)] * T1.T_camera_body[0].inverse();
+        EXPECT_LT(translation_distance(M, s.motion[static_cast<size_t>(t)]), 1e-5) << t;
+        EXPECT_LT(rotation_distance(M, s.motion[static_cast<size_t>(t)]), 1e-5) << t;
+        EXPECT_LT(translation_distance(r.T_camera_body[0].motion_from_first(t), Pose::Identity()),
+                  1e-6);
+    }
+    EXPECT_TRUE(r.warnings.empty());
+}
+
+TEST(BodyPoses, OutlierFeatureDoesNotBendThePose) {
+    Scene s = make_scene(8);
+    for (int t = 0; t < 8; ++t) s.tracks.at(25, t).point += Eigen::Vector3f(0.03f * t, 0.05f, 0.0f);
+    const BodyPosesResult r = estimate_body_poses(s.tracks, s.labels, 2, BodyPosesConfig{});
+    const RigidTrajectory& T1 = r.T_camera_body[1];
+    for (int t = 1; t < 8; ++t) {
+        const Pose M = T1.T_camera_body[static_cast<size_t>(t)] * T1.T_camera_body[0].inverse();
+        // The reference centroid holds the outlier's frame-0 offset, the motion does not.
+        EXPECT_LT(rotation_distance(M, s.motion[static_cast<size_t>(t)]), 1e-5) << t;
+    }
+}
+
+TEST(BodyPoses, BodyUnseenAtFrameZeroUsesLaterReference) {
+    Scene s = make_scene(6);
+    for (int i = 20; i < 42; ++i) s.tracks.at(i, 0) = TrackObservation{};
+    const BodyPosesResult r = estimate_body_poses(s.tracks, s.labels, 3, BodyPosesConfig{});
+    ASSERT_EQ(r.T_camera_body.size(), 3u);
+    EXPECT_FALSE(r.T_camera_body[1].valid[0]);
+    EXPECT_TRUE(r.T_camera_body[1].valid[1]);
+    EXPECT_EQ(r.num_valid_frames[1], 5);
+    EXPECT_EQ(r.num_valid_frames[2], 0);  // no features at all
+    EXPECT_EQ(r.warnings.size(), 2u);
+}
+
+TEST(BodyPoses, BadInputReportsWhy) {
+    const Scene s = make_scene(3);
+    const BodyPosesResult r = estimate_body_poses(s.tracks, {0, 1}, 2, BodyPosesConfig{});
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_TRUE(r.T_camera_body.empty());
+    BodyPosesConfig bad;
+    bad.min_points = 2;
+    EXPECT_FALSE(bad.is_valid());
+}
+
+}  // namespace
+}  // namespace articulate::motion
