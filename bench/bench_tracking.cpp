@@ -1,0 +1,77 @@
+// Tracking cost per 640x480 frame: KLT (Shi-Tomasi + pyramidal Lucas-Kanade with the
+// forward-backward check and lifting) and a SIFT keyframe (detection + matching against the
+// feature bank), on a textured image moving by a known sub-pixel shift with constant depth.
+#include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
+
+#include "articulate/tracking/klt_tracker.hpp"
+#include "articulate/tracking/sift_keyframes.hpp"
+
+using namespace articulate;
+
+namespace {
+
+cv::Mat texture(int w, int h) {
+    cv::RNG rng(3);
+    cv::Mat acc(h, w, CV_32FC3, cv::Scalar::all(0));
+    for (int cell : {40, 16, 6}) {
+        cv::Mat small(h / cell + 2, w / cell + 2, CV_32FC3);
+        rng.fill(small, cv::RNG::UNIFORM, 0.0, 1.0);
+        cv::Mat big;
+        cv::resize(small, big, cv::Size(w + 2 * cell, h + 2 * cell), 0, 0, cv::INTER_CUBIC);
+        acc += big(cv::Rect(cell, cell, w, h));
+    }
+    cv::Mat out;
+    acc.convertTo(out, CV_8UC3, 255.0 / 3.0);
+    return out;
+}
+
+std::vector<RgbdFrame> frames(int count) {
+    const cv::Mat tex = texture(800, 600);
+    const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(1.5f));
+    std::vector<RgbdFrame> out;
+    for (int t = 0; t < count; ++t) {
+        cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, -50 - 1.3 * t, 0, 1, -50 - 0.7 * t);
+        RgbdFrame f;
+        f.index = t;
+        cv::warpAffine(tex, f.rgb, M, cv::Size(640, 480), cv::INTER_LINEAR);
+        f.depth = depth;
+        out.push_back(f);
+    }
+    return out;
+}
+
+void BM_KltPerFrame(benchmark::State& state) {
+    const auto seq = frames(32);
+    tracking::KltConfig cfg;
+    cfg.max_features = static_cast<int>(state.range(0));
+    for (auto _ : state) {
+        state.PauseTiming();
+        tracking::KltTracker tracker(PinholeCamera{}, cfg);
+        tracker.add_frame(seq[0]);
+        state.ResumeTiming();
+        for (size_t t = 1; t < seq.size(); ++t) tracker.add_frame(seq[t]);
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(seq.size() - 1));
+}
+BENCHMARK(BM_KltPerFrame)->Arg(300)->Arg(400)->Unit(benchmark::kMillisecond);
+
+// Every frame a keyframe: the cost of one SIFT keyframe (plus the Lucas-Kanade step).
+void BM_SiftKeyframe(benchmark::State& state) {
+    const auto seq = frames(12);
+    tracking::SiftKeyframeConfig cfg;
+    cfg.keyframe_interval = 1;
+    for (auto _ : state) {
+        state.PauseTiming();
+        tracking::SiftKeyframeTracker tracker(PinholeCamera{}, cfg);
+        tracker.add_frame(seq[0]);
+        state.ResumeTiming();
+        for (size_t t = 1; t < seq.size(); ++t) tracker.add_frame(seq[t]);
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(seq.size() - 1));
+}
+BENCHMARK(BM_SiftKeyframe)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

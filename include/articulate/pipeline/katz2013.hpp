@@ -1,0 +1,68 @@
+#pragma once
+// The Katz, Kazemi, Bagnell, Stentz (ICRA 2013) pipeline: RGB-D frames -> KLT or SIFT-keyframe
+// feature tracks lifted to 3-D (Sec. IV-A) -> greedy rigid-body clustering (Sec. IV-B) ->
+// per-body poses (Sec. IV-C) -> joints between body pairs and the kinematic tree (Sec. IV-D/E).
+#include <string>
+#include <vector>
+
+#include "articulate/core/feature_tracks.hpp"
+#include "articulate/core/kinematic_model.hpp"
+#include "articulate/core/progress.hpp"
+#include "articulate/io/frame_source.hpp"
+#include "articulate/kinematics/kinematic_structure.hpp"
+#include "articulate/motion/body_poses.hpp"
+#include "articulate/segmentation/greedy_rigid.hpp"
+#include "articulate/tracking/feature_tracker.hpp"
+#include "articulate/tracking/klt_tracker.hpp"
+#include "articulate/tracking/sift_keyframes.hpp"
+
+namespace articulate::pipeline {
+
+struct Katz2013Config {
+    enum class Tracker { Klt, Sift };
+    Tracker tracker = Tracker::Klt;
+    tracking::KltConfig klt;
+    tracking::SiftKeyframeConfig sift;
+    segmentation::GreedyConfig segmentation;
+    motion::BodyPosesConfig motion;
+    kinematics::KinematicsConfig kinematics;
+    int max_frames = 0;  ///< 0: the whole sequence
+    /// Bodies whose pairwise joint is rigid are one body split by noise: merge them and
+    /// re-estimate (Katz, Brock 2010 merge bodies connected by rigid joints). At most this many
+    /// rounds; 0 keeps the clusters as they are.
+    int max_rigid_merge_rounds = 3;
+
+    bool is_valid(std::string* why = nullptr) const;
+};
+
+struct StageTiming {
+    std::string stage;
+    double seconds = 0.0;
+};
+
+struct PipelineResult {
+    /// False when no moving body was found or every joint is rigid; `message` says why. The
+    /// model then holds the static body alone (with its trajectory when it could be estimated).
+    bool articulation_observed = false;
+    std::string message;
+    KinematicModel model;
+    FeatureTracks tracks;
+    std::vector<int> labels;  ///< per track: 0 static, 1.. bodies, -1 dropped
+    std::vector<StageTiming> timings;
+    std::vector<double> timestamps;  ///< [s] per frame
+    tracking::TrackingStats tracking;
+    segmentation::SegmentationResult segmentation;
+    std::vector<std::string> warnings;  ///< from the pose and joint stages
+    int num_rigid_merges = 0;           ///< bodies merged into another through a rigid joint
+};
+
+/// Runs the pipeline over the frames of `source` (from its current position). Throws
+/// std::invalid_argument for an invalid config and InputError for a source without depth
+/// (the method needs 3-D points); an empty or motionless sequence is a valid result.
+PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& config,
+                            ProgressCallback progress = {});
+
+/// "klt" / "sift"
+std::string to_string(Katz2013Config::Tracker tracker);
+
+}  // namespace articulate::pipeline

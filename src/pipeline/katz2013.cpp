@@ -1,0 +1,235 @@
+#include "articulate/pipeline/katz2013.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "articulate/core/error.hpp"
+
+namespace articulate::pipeline {
+
+namespace {
+
+class Stopwatch {
+public:
+    double seconds() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+
+private:
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+std::unique_ptr<tracking::FeatureTracker> make_tracker(const PinholeCamera& camera,
+                                                       const Katz2013Config& config) {
+    if (config.tracker == Katz2013Config::Tracker::Sift)
+        return std::make_unique<tracking::SiftKeyframeTracker>(camera, config.sift);
+    return std::make_unique<tracking::KltTracker>(camera, config.klt);
+}
+
+/// The model of a scene without articulation: the static body alone, holding every feature
+/// that was kept, with its trajectory when one is known (else identity, marked valid: a
+/// static camera is the only assumption left).
+KinematicModel static_model(int num_frames, int num_features, const RigidTrajectory* trajectory) {
+    Body body;
+    body.id = 0;
+    body.name = "static";
+    body.num_features = num_features;
+    if (trajectory && trajectory->num_frames() == num_frames) {
+        body.trajectory = *trajectory;
+    } else {
+        for (int t = 0; t < num_frames; ++t) body.trajectory.push_back(Pose::Identity(), true);
+    }
+    KinematicModel model;
+    model.bodies.push_back(std::move(body));
+    return model;
+}
+
+/// Whether two joints describe the same motion: same parent and type (revolute or prismatic),
+/// axes within 5 degrees (revolute: lines within 3 cm) and values relative to frame 0 within
+/// 3 degrees / 1 cm RMS: tolerances a few times the joint-fit noise on simulated Kinect data.
+bool same_motion(const Joint& a, const Joint& b) {
+    if (a.parent != b.parent || a.type != b.type) return false;
+    if (a.type != JointType::Revolute && a.type != JointType::Prismatic) return false;
+    if (a.values.size() != b.values.size() || a.values.empty()) return false;
+    const double cos_angle = std::abs(a.axis.normalized().dot(b.axis.normalized()));
+    if (cos_angle < std::cos(5.0 * M_PI / 180.0)) return false;
+    const double sign = a.axis.dot(b.axis) < 0 ? -1.0 : 1.0;
+    if (a.type == JointType::Revolute) {
+        const Eigen::Vector3d d = b.origin - a.origin;
+        const Eigen::Vector3d u = a.axis.normalized();
+        if ((d - d.dot(u) * u).norm() > 0.03) return false;
+    }
+    double sum = 0.0;
+    for (size_t t = 0; t < a.values.size(); ++t) {
+        const double da = a.values[t] - a.values[0], db = sign * (b.values[t] - b.values[0]);
+        sum += (da - db) * (da - db);
+    }
+    const double rms = std::sqrt(sum / static_cast<double>(a.values.size()));
+    return rms < (a.type == JointType::Revolute ? 3.0 * M_PI / 180.0 : 0.01);
+}
+
+/// Relabels so that bodies joined by a rigid pair joint, or moving alike (same_motion), become
+/// one (union-find) and labels stay 0..B'-1 with body 0 kept as 0; returns the merges made.
+int merge_rigid_pairs(const kinematics::KinematicsResult& kin, int num_bodies,
+                      std::vector<int>& labels, int& new_num_bodies) {
+    std::vector<int> root(static_cast<size_t>(num_bodies));
+    for (int b = 0; b < num_bodies; ++b) root[static_cast<size_t>(b)] = b;
+    const auto find = [&](int b) {
+        while (root[static_cast<size_t>(b)] != b) b = root[static_cast<size_t>(b)];
+        return b;
+    };
+    int merges = 0;
+    const auto unite = [&](int a, int b) {
+        a = find(a);
+        b = find(b);
+        if (a == b) return;
+        root[static_cast<size_t>(std::max(a, b))] = std::min(a, b);  // keeps body 0 the root
+        ++merges;
+    };
+    // Two children on the same kind of joint to one parent, with the same axis and the same
+    // joint values over the sequence, move as one rigid body.
+    const auto& joints = kin.model.joints;
+    for (size_t i = 0; i < joints.size(); ++i)
+        for (size_t j = i + 1; j < joints.size(); ++j)
+            if (same_motion(joints[i], joints[j])) unite(joints[i].child, joints[j].child);
+    for (size_t i = 0; i < kin.pairs.size(); ++i) {
+        if (!kin.pairs[i].ok || kin.pairs[i].type != JointType::Rigid) continue;
+        unite(kin.pair_ids[i].first, kin.pair_ids[i].second);
+    }
+    if (merges == 0) {
+        new_num_bodies = num_bodies;
+        return 0;
+    }
+    std::vector<int> compact(static_cast<size_t>(num_bodies), -1);
+    new_num_bodies = 0;
+    for (int b = 0; b < num_bodies; ++b)
+        if (find(b) == b) compact[static_cast<size_t>(b)] = new_num_bodies++;
+    for (int& l : labels)
+        if (l >= 0) l = compact[static_cast<size_t>(find(l))];
+    return merges;
+}
+
+}  // namespace
+
+std::string to_string(Katz2013Config::Tracker tracker) {
+    return tracker == Katz2013Config::Tracker::Sift ? "sift" : "klt";
+}
+
+bool Katz2013Config::is_valid(std::string* why) const {
+    if (max_frames < 0) {
+        if (why) *why = "max_frames must be >= 0";
+        return false;
+    }
+    if (max_rigid_merge_rounds < 0) {
+        if (why) *why = "max_rigid_merge_rounds must be >= 0";
+        return false;
+    }
+    return klt.is_valid(why) && sift.is_valid(why) && segmentation.is_valid(why) &&
+           motion.is_valid(why) && kinematics.is_valid(why);
+}
+
+PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& config,
+                            ProgressCallback progress) {
+    std::string why;
+    if (!config.is_valid(&why)) throw std::invalid_argument("Katz2013Config: " + why);
+    if (!source.has_depth())
+        throw InputError("", "the " + source.kind() +
+                                 " has no depth images; the Katz 2013 pipeline needs RGB-D");
+    PipelineResult result;
+    const auto report = [&](const std::string& stage, int done, int total) {
+        if (progress) progress(stage, done, total);
+    };
+
+    // Sec. IV-A: features tracked through every frame and lifted to 3-D.
+    Stopwatch tracking_time;
+    auto tracker = make_tracker(source.camera(), config);
+    const int total = config.max_frames > 0 && (source.num_frames() <= 0 ||
+                                                 config.max_frames < source.num_frames())
+                          ? config.max_frames
+                          : source.num_frames();
+    while (config.max_frames == 0 || static_cast<int>(result.timestamps.size()) < config.max_frames) {
+        std::optional<RgbdFrame> frame = source.next();
+        if (!frame) break;
+        tracker->add_frame(*frame);
+        result.timestamps.push_back(frame->timestamp);
+        report("tracking", static_cast<int>(result.timestamps.size()), total);
+    }
+    result.tracks = tracker->tracks();
+    result.tracking = tracker->stats();
+    result.timings.push_back({"tracking", tracking_time.seconds()});
+    const int num_frames = static_cast<int>(result.timestamps.size());
+
+    // Sec. IV-B: greedy rigid-body clustering.
+    Stopwatch segmentation_time;
+    report("segmentation", 0, 1);
+    result.segmentation = segmentation::segment_greedy(result.tracks, config.segmentation);
+    result.labels = result.segmentation.labels;
+    result.timings.push_back({"segmentation", segmentation_time.seconds()});
+    report("segmentation", 1, 1);
+    if (!result.segmentation.ok) {
+        result.model = static_model(num_frames, 0, nullptr);
+        result.message = num_frames == 0 ? "the sequence has no frames"
+                                         : result.segmentation.message;
+        return result;
+    }
+
+    // Sec. IV-C and IV-D/E: body poses, joints and the tree; then merge rigidly joined bodies
+    // and estimate again.
+    int num_bodies = result.segmentation.num_bodies;
+    motion::BodyPosesResult poses;
+    kinematics::KinematicsResult kin;
+    double motion_seconds = 0.0, kinematics_seconds = 0.0;
+    for (int round = 0;; ++round) {
+        Stopwatch motion_time;
+        report("motion", 0, 1);
+        poses = motion::estimate_body_poses(result.tracks, result.labels, num_bodies, config.motion);
+        motion_seconds += motion_time.seconds();
+        report("motion", 1, 1);
+        if (num_bodies < 2) break;
+        Stopwatch kinematics_time;
+        report("kinematics", 0, 1);
+        kin = kinematics::estimate_kinematics(result.tracks, result.labels, poses.T_camera_body,
+                                              config.kinematics);
+        kinematics_seconds += kinematics_time.seconds();
+        report("kinematics", 1, 1);
+        if (!kin.ok || round >= config.max_rigid_merge_rounds) break;
+        int merged_bodies = num_bodies;
+        const int merges = merge_rigid_pairs(kin, num_bodies, result.labels, merged_bodies);
+        if (merges == 0) break;
+        result.num_rigid_merges += merges;
+        num_bodies = merged_bodies;
+    }
+    result.warnings = poses.warnings;
+    result.timings.push_back({"motion", motion_seconds});
+    if (num_bodies < 2) {
+        int static_features = 0;
+        for (int l : result.labels) static_features += l == 0 ? 1 : 0;
+        result.model = static_model(num_frames, static_features,
+                                    poses.T_camera_body.empty() ? nullptr
+                                                                : &poses.T_camera_body.front());
+        result.message = result.num_rigid_merges > 0
+                             ? "every moving cluster is rigidly attached to the static body (" +
+                                   std::to_string(static_features) + " features)"
+                             : "every tracked feature moves with the static body (" +
+                                   std::to_string(static_features) + " features)";
+        return result;
+    }
+    result.timings.push_back({"kinematics", kinematics_seconds});
+    if (!kin.ok) {
+        result.model = static_model(num_frames, result.segmentation.body_sizes.front(),
+                                    &poses.T_camera_body.front());
+        result.message = "joint estimation failed: " + kin.message;
+        return result;
+    }
+    result.model = std::move(kin.model);
+    for (const Joint& j : result.model.joints)
+        result.articulation_observed = result.articulation_observed || j.type != JointType::Rigid;
+    result.message = result.articulation_observed
+                         ? result.segmentation.message
+                         : "the moving bodies stayed rigidly attached to their parents";
+    return result;
+}
+
+}  // namespace articulate::pipeline

@@ -1,0 +1,244 @@
+#include "articulate/tracking/klt_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+namespace articulate::tracking {
+
+namespace {
+
+struct Observation {
+    int frame = 0;
+    Eigen::Vector2f pixel;
+    std::optional<Eigen::Vector3f> point;
+};
+
+struct Track {
+    Eigen::Vector3f colour_rgb = Eigen::Vector3f::Zero();
+    std::vector<Observation> observations;  ///< increasing frame
+    bool active = false;
+};
+
+/// Mean colour of the 5x5 patch around the pixel, RGB in [0, 1] (the feature's colour is
+/// kept with its track, as in Katz 2013's coloured feature display).
+Eigen::Vector3f patch_colour(const cv::Mat& bgr, const Eigen::Vector2f& px) {
+    const int u = std::clamp(static_cast<int>(std::lround(px.x())), 2, bgr.cols - 3);
+    const int v = std::clamp(static_cast<int>(std::lround(px.y())), 2, bgr.rows - 3);
+    const cv::Scalar m = cv::mean(bgr(cv::Rect(u - 2, v - 2, 5, 5)));
+    return Eigen::Vector3f(static_cast<float>(m[2] / 255.0), static_cast<float>(m[1] / 255.0),
+                           static_cast<float>(m[0] / 255.0));
+}
+
+}  // namespace
+
+bool KltConfig::is_valid(std::string* why) const {
+    auto fail = [why](const char* m) {
+        if (why) *why = m;
+        return false;
+    };
+    if (max_features < 1) return fail("max_features must be >= 1");
+    if (!(quality_level > 0.0 && quality_level < 1.0)) return fail("quality_level must be in (0, 1)");
+    if (!(min_distance >= 0.0)) return fail("min_distance must be >= 0");
+    if (block_size < 3) return fail("block_size must be >= 3");
+    if (detection_grid < 1) return fail("detection_grid must be >= 1");
+    if (window_size < 5) return fail("window_size must be >= 5");
+    if (pyramid_levels < 0) return fail("pyramid_levels must be >= 0");
+    if (!(max_forward_backward_error > 0.0)) return fail("max_forward_backward_error must be > 0");
+    if (!(redetect_fraction >= 0.0 && redetect_fraction <= 1.0))
+        return fail("redetect_fraction must be in [0, 1]");
+    if (border < 0) return fail("border must be >= 0");
+    if (redetect_interval < 0) return fail("redetect_interval must be >= 0");
+    return lift.is_valid(why);
+}
+
+struct KltTracker::Impl {
+    PinholeCamera camera;
+    KltConfig config;
+    TrackingStats stats;
+    std::vector<Track> tracks;
+    std::vector<int> active;  ///< ids tracked into the last frame
+    cv::Mat prev_grey, cur_grey, cur_bgr, cur_depth;
+    int frame = -1;
+
+    bool inside(const cv::Point2f& p) const {
+        const float b = static_cast<float>(config.border);
+        return p.x >= b && p.y >= b && p.x <= static_cast<float>(cur_grey.cols - 1) - b &&
+               p.y <= static_cast<float>(cur_grey.rows - 1) - b;
+    }
+
+    void observe(int id, const Eigen::Vector2f& px) {
+        Observation o{frame, px, std::nullopt};
+        if (!cur_depth.empty()) o.point = lift_pixel(cur_depth, camera, px, config.lift);
+        if (!o.point) ++stats.observations_without_depth;
+        tracks[static_cast<size_t>(id)].observations.push_back(o);
+        tracks[static_cast<size_t>(id)].active = true;
+    }
+
+    int start(const Eigen::Vector2f& px) {
+        Track t;
+        t.colour_rgb = patch_colour(cur_bgr, px);
+        tracks.push_back(std::move(t));
+        const int id = static_cast<int>(tracks.size()) - 1;
+        ++stats.features_created;
+        observe(id, px);
+        active.push_back(id);
+        return id;
+    }
+
+    // Pyramidal Lucas-Kanade forward and backward; a feature survives when both succeed, the
+    // backward track returns to its start and it stays inside the image.
+    void track_active() {
+        if (active.empty() || prev_grey.empty()) return;
+        std::vector<cv::Point2f> p0, p1, p0_back;
+        for (int id : active) {
+            const Eigen::Vector2f& px = tracks[static_cast<size_t>(id)].observations.back().pixel;
+            p0.emplace_back(px.x(), px.y());
+        }
+        std::vector<uchar> st_fwd, st_bwd;
+        std::vector<float> err;
+        const cv::Size win(config.window_size, config.window_size);
+        const cv::TermCriteria crit(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+        cv::calcOpticalFlowPyrLK(prev_grey, cur_grey, p0, p1, st_fwd, err, win,
+                                 config.pyramid_levels, crit);
+        cv::calcOpticalFlowPyrLK(cur_grey, prev_grey, p1, p0_back, st_bwd, err, win,
+                                 config.pyramid_levels, crit);
+        std::vector<int> still_active;
+        for (size_t i = 0; i < active.size(); ++i) {
+            const int id = active[i];
+            const double fb = cv::norm(p0[i] - p0_back[i]);
+            if (!st_fwd[i] || !st_bwd[i] || !(fb <= config.max_forward_backward_error)) {
+                ++stats.lost_forward_backward;
+                tracks[static_cast<size_t>(id)].active = false;
+                continue;
+            }
+            if (!inside(p1[i])) {
+                ++stats.lost_out_of_image;
+                tracks[static_cast<size_t>(id)].active = false;
+                continue;
+            }
+            observe(id, Eigen::Vector2f(p1[i].x, p1[i].y));
+            still_active.push_back(id);
+        }
+        active = std::move(still_active);
+    }
+
+    // Shi-Tomasi corners away from the features already tracked (Katz 2013: lost features are
+    // replaced so that every body keeps enough of them).
+    void redetect() {
+        const int wanted = config.max_features - static_cast<int>(active.size());
+        if (wanted <= 0) return;
+        const bool periodic = config.redetect_interval > 0 && frame % config.redetect_interval == 0;
+        if (static_cast<double>(active.size()) >=
+                config.redetect_fraction * static_cast<double>(config.max_features) &&
+            frame > 0 && !periodic)
+            return;
+        cv::Mat mask(cur_grey.size(), CV_8UC1, cv::Scalar(0));
+        const int b = config.border;
+        if (mask.cols > 2 * b && mask.rows > 2 * b)
+            mask(cv::Rect(b, b, mask.cols - 2 * b, mask.rows - 2 * b)).setTo(255);
+        const int radius = std::max(1, static_cast<int>(std::lround(config.min_distance)));
+        for (int id : active) {
+            const Eigen::Vector2f& px = tracks[static_cast<size_t>(id)].observations.back().pixel;
+            cv::circle(mask, cv::Point(static_cast<int>(std::lround(px.x())),
+                                       static_cast<int>(std::lround(px.y()))),
+                       radius, cv::Scalar(0), -1);
+        }
+        std::vector<cv::Point2f> corners;
+        const int g = config.detection_grid;
+        const int per_cell = std::max(1, (wanted + g * g - 1) / (g * g));
+        for (int gy = 0; gy < g; ++gy)
+            for (int gx = 0; gx < g; ++gx) {
+                const cv::Rect cell(gx * cur_grey.cols / g, gy * cur_grey.rows / g,
+                                    (gx + 1) * cur_grey.cols / g - gx * cur_grey.cols / g,
+                                    (gy + 1) * cur_grey.rows / g - gy * cur_grey.rows / g);
+                if (cv::countNonZero(mask(cell)) == 0) continue;
+                std::vector<cv::Point2f> found;
+                cv::goodFeaturesToTrack(cur_grey(cell), found, per_cell, config.quality_level,
+                                        config.min_distance, mask(cell), config.block_size);
+                for (const auto& c : found)
+                    corners.emplace_back(c.x + static_cast<float>(cell.x),
+                                         c.y + static_cast<float>(cell.y));
+            }
+        if (corners.empty()) return;
+        cv::cornerSubPix(cur_grey, corners, cv::Size(3, 3), cv::Size(-1, -1),
+                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03));
+        ++stats.redetections;
+        for (const auto& c : corners)
+            if (inside(c)) start(Eigen::Vector2f(c.x, c.y));
+    }
+};
+
+KltTracker::KltTracker(const PinholeCamera& camera, const KltConfig& config)
+    : impl_(std::make_unique<Impl>()) {
+    std::string why;
+    if (!config.is_valid(&why)) throw std::invalid_argument("KltConfig: " + why);
+    impl_->camera = camera;
+    impl_->config = config;
+}
+
+KltTracker::~KltTracker() = default;
+
+void KltTracker::add_frame(const RgbdFrame& frame) {
+    if (frame.rgb.empty() || frame.rgb.type() != CV_8UC3)
+        throw std::invalid_argument("KltTracker: frame rgb must be CV_8UC3");
+    Impl& s = *impl_;
+    ++s.frame;
+    ++s.stats.frames;
+    cv::Mat grey;  // a new buffer: cvtColor into cur_grey would overwrite prev_grey's data
+    cv::cvtColor(frame.rgb, grey, cv::COLOR_BGR2GRAY);
+    s.prev_grey = s.cur_grey;
+    s.cur_grey = grey;
+    s.cur_bgr = frame.rgb;
+    s.cur_depth = frame.depth.empty() || frame.depth.type() != CV_32FC1 ? cv::Mat() : frame.depth;
+    s.track_active();
+    if (s.config.redetect) s.redetect();
+}
+
+FeatureTracks KltTracker::tracks() const {
+    const Impl& s = *impl_;
+    FeatureTracks out(static_cast<int>(s.tracks.size()), std::max(0, s.frame + 1));
+    for (size_t f = 0; f < s.tracks.size(); ++f) {
+        const int id = static_cast<int>(f);
+        out.colour(id) = s.tracks[f].colour_rgb;
+        for (const Observation& o : s.tracks[f].observations) {
+            TrackObservation& to = out.at(id, o.frame);
+            to.pixel = o.pixel;
+            to.seen = true;
+            to.has_point = o.point.has_value();
+            if (o.point) to.point = *o.point;
+        }
+    }
+    return out;
+}
+
+const TrackingStats& KltTracker::stats() const { return impl_->stats; }
+
+std::vector<int> KltTracker::active_features() const { return impl_->active; }
+
+Eigen::Vector2f KltTracker::last_pixel(int feature) const {
+    return impl_->tracks.at(static_cast<size_t>(feature)).observations.back().pixel;
+}
+
+bool KltTracker::is_active(int feature) const {
+    return impl_->tracks.at(static_cast<size_t>(feature)).active;
+}
+
+int KltTracker::start_feature(const Eigen::Vector2f& pixel) {
+    if (impl_->frame < 0) throw std::logic_error("KltTracker::start_feature before add_frame");
+    return impl_->start(pixel);
+}
+
+void KltTracker::revive_feature(int feature, const Eigen::Vector2f& pixel) {
+    Impl& s = *impl_;
+    Track& t = s.tracks.at(static_cast<size_t>(feature));
+    if (t.active) return;
+    ++s.stats.revived;
+    s.observe(feature, pixel);
+    s.active.push_back(feature);
+}
+
+}  // namespace articulate::tracking

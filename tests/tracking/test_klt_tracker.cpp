@@ -1,0 +1,124 @@
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "articulate/tracking/klt_tracker.hpp"
+#include "synthetic_images.hpp"
+
+using namespace articulate;
+using articulate::test::make_frame;
+using articulate::test::random_texture;
+using articulate::test::shifted;
+
+namespace {
+
+// Exact per-frame shift of the whole image [px].
+Eigen::Vector2d shift_at(int t) { return Eigen::Vector2d(1.3 * t, -0.7 * t); }
+
+}  // namespace
+
+TEST(KltTracker, FollowsAKnownTranslationWithSubpixelError) {
+    PinholeCamera cam;
+    const cv::Mat tex = random_texture(cam.width, cam.height, 3);
+    const cv::Mat depth(cam.height, cam.width, CV_32FC1, cv::Scalar(1.5f));
+    tracking::KltConfig cfg;
+    cfg.max_features = 200;
+    tracking::KltTracker tracker(cam, cfg);
+    const int frames = 15;
+    for (int t = 0; t < frames; ++t) {
+        const Eigen::Vector2d s = shift_at(t);
+        tracker.add_frame(make_frame(t, shifted(tex, s.x(), s.y()), depth));
+    }
+    const FeatureTracks tracks = tracker.tracks();
+    ASSERT_EQ(tracks.num_frames(), frames);
+    ASSERT_GE(tracks.num_features(), 150);
+
+    std::vector<double> errors;
+    for (int f = 0; f < tracks.num_features(); ++f) {
+        int first = -1;
+        for (int t = 0; t < frames; ++t) {
+            const TrackObservation& o = tracks.at(f, t);
+            if (!o.seen) continue;
+            if (first < 0) { first = t; continue; }
+            // The oracle: the feature moved exactly by the image shift since it was created.
+            const Eigen::Vector2d expected =
+                tracks.at(f, first).pixel.cast<double>() + shift_at(t) - shift_at(first);
+            errors.push_back((o.pixel.cast<double>() - expected).norm());
+            // On constant depth the lifted point is the back-projection at 1.5 m.
+            ASSERT_TRUE(o.has_point);
+            EXPECT_NEAR((o.point.cast<double>() -
+                         cam.back_project(o.pixel.cast<double>(), 1.5)).norm(), 0.0, 1e-4);
+        }
+    }
+    ASSERT_GT(errors.size(), 1000u);
+    std::sort(errors.begin(), errors.end());
+    EXPECT_LT(errors[errors.size() / 2], 0.1);
+    EXPECT_LT(errors[errors.size() * 99 / 100], 0.5);
+}
+
+TEST(KltTracker, FeaturesOnMissingDepthAreSeenButHaveNoPoint) {
+    PinholeCamera cam;
+    const cv::Mat tex = random_texture(cam.width, cam.height, 5);
+    cv::Mat depth(cam.height, cam.width, CV_32FC1, cv::Scalar(2.0f));
+    depth.colRange(0, 300).setTo(0.0f);
+    tracking::KltTracker tracker(cam, tracking::KltConfig{});
+    for (int t = 0; t < 3; ++t) tracker.add_frame(make_frame(t, tex, depth));
+    const FeatureTracks tracks = tracker.tracks();
+    int left = 0, right = 0;
+    for (int f = 0; f < tracks.num_features(); ++f) {
+        const TrackObservation& o = tracks.at(f, 2);
+        if (!o.seen) continue;
+        if (o.pixel.x() < 298.0f) {
+            ++left;
+            EXPECT_FALSE(o.has_point);
+        } else if (o.pixel.x() > 302.0f) {
+            ++right;
+            EXPECT_TRUE(o.has_point);
+            EXPECT_NEAR(o.point.z(), 2.0f, 1e-5);
+        }
+    }
+    EXPECT_GT(left, 50);
+    EXPECT_GT(right, 50);
+    EXPECT_GT(tracker.stats().observations_without_depth, 150);
+}
+
+TEST(KltTracker, ReDetectsWhenFeaturesLeaveTheImage) {
+    PinholeCamera cam;
+    const cv::Mat tex = random_texture(cam.width * 2, cam.height, 9);
+    tracking::KltConfig cfg;
+    cfg.max_features = 150;
+    tracking::KltTracker tracker(cam, cfg);
+    // A window sliding 12 px per frame over a wide texture: features leave on the left.
+    for (int t = 0; t < 30; ++t)
+        tracker.add_frame(make_frame(t, tex(cv::Rect(12 * t, 0, cam.width, cam.height)).clone()));
+    const FeatureTracks tracks = tracker.tracks();
+    EXPECT_GT(tracker.stats().lost_out_of_image, 20);
+    EXPECT_GT(tracker.stats().lost_out_of_image + tracker.stats().lost_forward_backward, 100);
+    EXPECT_GT(tracker.stats().redetections, 1);
+    EXPECT_GT(tracks.num_features(), 200);
+    int seen_last = 0;
+    for (int f = 0; f < tracks.num_features(); ++f) seen_last += tracks.at(f, 29).seen ? 1 : 0;
+    EXPECT_GE(seen_last, 120);
+    // No depth given: nothing is lifted.
+    for (int f = 0; f < tracks.num_features(); ++f) EXPECT_EQ(tracks.num_points(f), 0);
+}
+
+TEST(KltTracker, ForwardBackwardCheckDropsFeaturesOnAChangedImage) {
+    PinholeCamera cam;
+    tracking::KltTracker tracker(cam, tracking::KltConfig{});
+    tracker.add_frame(make_frame(0, random_texture(cam.width, cam.height, 1)));
+    const int started = static_cast<int>(tracker.active_features().size());
+    tracker.add_frame(make_frame(1, random_texture(cam.width, cam.height, 2)));  // unrelated image
+    EXPECT_GT(tracker.stats().lost_forward_backward, started * 8 / 10);
+}
+
+TEST(KltTracker, RejectsInvalidConfig) {
+    tracking::KltConfig cfg;
+    cfg.max_forward_backward_error = 0.0;
+    std::string why;
+    EXPECT_FALSE(cfg.is_valid(&why));
+    EXPECT_NE(why.find("forward_backward"), std::string::npos);
+    EXPECT_THROW(tracking::KltTracker(PinholeCamera{}, cfg), std::invalid_argument);
+}
