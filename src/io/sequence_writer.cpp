@@ -24,9 +24,12 @@ std::string frame_name(size_t i) {
 }
 
 void write_png(const fs::path& file, const cv::Mat& img) {
-    // Fastest zlib level: these are intermediate files, and level 1 is ~4x faster to write than
-    // OpenCV's default 3 at a few percent more size.
-    if (!cv::imwrite(file.string(), img, {cv::IMWRITE_PNG_COMPRESSION, 1}))
+    // Fastest zlib level with run-length matching only: writing dominates the simulator's cost
+    // per frame, and RLE is about a quarter faster than the default strategy on noisy colour
+    // images, at a modest size increase. The files stay ordinary PNGs.
+    if (!cv::imwrite(file.string(), img,
+                     {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
+                      cv::IMWRITE_PNG_STRATEGY_RLE}))
         throw std::runtime_error(file.string() + ": cannot be written");
 }
 }  // namespace
