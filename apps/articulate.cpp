@@ -24,6 +24,115 @@ void add_info(CLI::App& app, Action& action) {
     cmd->callback([&action, opts] { action = [opts] { return run_info(*opts); }; });
 }
 
+void add_run(CLI::App& app, Action& action) {
+    auto opts = std::make_shared<RunOptions>();
+    auto* cmd = app.add_subcommand(
+        "run", "Katz 2013 pipeline: find the rigid bodies and joints in an RGB-D sequence");
+    cmd->add_option("sequence", opts->sequence, "sequence folder or TUM RGB-D folder")->required();
+    cmd->add_option("--out", opts->out, "output folder: model.json, model.urdf, "
+                                        "joint_states.csv, overlay/")
+        ->required();
+    cmd->add_option("--tracker", opts->tracker, "klt (Lucas-Kanade) or sift (SIFT keyframes)")
+        ->check(CLI::IsMember({"klt", "sift"}))
+        ->capture_default_str();
+    cmd->add_flag("--timing", opts->timing, "print the time of each stage on stderr");
+    cmd->add_option("--overlay-every", opts->overlay_every,
+                    "write an overlay image every n-th frame (0: none)")
+        ->capture_default_str();
+    cmd->add_option("--max-frames", opts->max_frames, "use at most this many frames (0: all)");
+    cmd->add_option("--epsilon", opts->epsilon_motion,
+                    "clustering threshold [m] on pairwise distance change (default 0.02)");
+    cmd->add_option("--max-features", opts->max_features, "features tracked at once (default 400)");
+    cmd->add_option("--keyframe-interval", opts->keyframe_interval,
+                    "SIFT keyframe every n frames (default 10)");
+    cmd->add_option("--min-cluster-size", opts->min_cluster_size,
+                    "smallest cluster kept as a body (default 5)");
+    cmd->add_option("--smoothing", opts->smoothing_half_window,
+                    "average 3-D points over +-n frames before clustering (default 4)");
+    cmd->add_option("--max-violation-fraction", opts->max_violation_fraction,
+                    "share of cluster members a feature may disagree with (default 0.1; "
+                    "0 = Katz 2013's every-member rule)");
+    cmd->callback([&action, opts] { action = [opts] { return run_run(*opts); }; });
+}
+
+void add_simulate(CLI::App& app, Action& action) {
+    auto opts = std::make_shared<SimulateOptions>();
+    auto* cmd = app.add_subcommand(
+        "simulate", "Render a simulated RGB-D sequence with exact ground truth (built-in scene, "
+                    "scene JSON or URDF)");
+    cmd->add_option("scene", opts->scene, "built-in scene name (see --list) or scene JSON file");
+    cmd->add_option("--urdf", opts->urdf, "animate every movable joint of this URDF instead");
+    cmd->add_option("--out", opts->out, "output sequence folder");
+    cmd->add_option("--frames", opts->frames, "number of frames (default: the scene's)");
+    cmd->add_option("--seed", opts->seed, "seed of the procedural textures and the sensor noise");
+    cmd->add_option("--noise", opts->noise, "multiplies the sensor's default noise (0: noiseless)");
+    cmd->add_flag("--no-texture", opts->no_texture, "flat colours: no procedural textures");
+    cmd->add_option("--width", opts->width, "image width (intrinsics scale with it)");
+    cmd->add_option("--scale", opts->scale, "with --urdf: multiplies every length of the model");
+    cmd->add_option("--data", opts->data_dir, "shared data folder for built-in PartNet-Mobility scenes");
+    cmd->add_flag("--list", opts->list, "print the built-in scene names");
+    cmd->callback([&action, opts] { action = [opts] { return run_simulate(*opts); }; });
+}
+
+void add_push_points(CLI::App& app, Action& action) {
+    auto opts = std::make_shared<PushPointsOptions>();
+    auto* cmd = app.add_subcommand(
+        "push-points", "Propose where to push a cluttered table so that objects separate "
+                       "(concave corners of the objects' outline seen from above)");
+    cmd->add_option("input", opts->input,
+                    "PCD point cloud, sequence folder, TUM folder or rgb+depth pair (first frame)")
+        ->required();
+    cmd->add_option("--json", opts->json_out, "write the proposals as JSON here (default: stdout)");
+    cmd->add_option("--image", opts->image_out, "write the image with the proposals drawn");
+    cmd->add_option("--top-view", opts->top_view_out, "write the virtual top view with the proposals");
+    cmd->add_option("--camera", opts->camera, "camera.json (default: the input's, or fx = fy = 525 for PCD)");
+    cmd->add_option("--method", opts->method, "corners (default) or random (the baseline)");
+    cmd->add_option("--max", opts->max_proposals, "most proposals (default 10)");
+    cmd->add_option("--seed", opts->seed, "seed of --method random");
+    cmd->callback([&action, opts] { action = [opts] { return run_push_points(*opts); }; });
+}
+
+void add_eval(CLI::App& app, Action& action) {
+    auto opts = std::make_shared<EvalOptions>();
+    auto* cmd = app.add_subcommand(
+        "eval", "Score a model against ground truth, or run an evaluation suite (markdown + JSON)");
+    cmd->add_option("model", opts->model, "model.json, or a run folder (model.json, tracks.csv)");
+    cmd->add_option("truth", opts->truth,
+                    "ground_truth.json, or a sequence folder (ground_truth.json, labels/)");
+    cmd->add_option("--suite", opts->suite,
+                    "run a suite instead: quick, full, sim, partnet, logs or separation");
+    cmd->add_option("--json", opts->json_out,
+                    "write the metrics as JSON here (default for MODEL TRUTH: eval.json beside "
+                    "the model)");
+    cmd->add_option("--markdown", opts->markdown_out, "suite: also write the markdown here");
+    cmd->add_option("--work", opts->work_dir,
+                    "suite: folder for the rendered sequences (default: a temporary folder)");
+    cmd->add_option("--data", opts->data_dir,
+                    "shared data folder (PartNet-Mobility models, articulation logs)");
+    cmd->add_option("--frames", opts->frames, "suite: frames per simulated sequence (0: scene's)");
+    cmd->add_option("--mask-frames", opts->mask_frames,
+                    "frames whose label images score the pixel masks (default 3)");
+    cmd->add_option("--trials", opts->trials, "separation: seeds per noise level (default 5)");
+    cmd->add_flag("--keep", opts->keep, "suite: keep the rendered sequences in --work");
+    cmd->callback([&action, opts] { action = [opts] { return run_eval(*opts); }; });
+}
+
+void add_fit(CLI::App& app, Action& action) {
+    auto opts = std::make_shared<FitOptions>();
+    auto* cmd = app.add_subcommand(
+        "fit", "Fit a joint (type, axis, origin, radius or travel, confidence) to trajectory logs");
+    cmd->add_option("logs", opts->logs,
+                    "trajectory logs: 'x y z' (a point against a static base) or "
+                    "'x y z qx qy qz qw' (full poses) per line")
+        ->required();
+    cmd->add_option("--json", opts->json_out,
+                    "also write a JSON array of {file, type, axis, origin, radius, travel, "
+                    "confidence, probabilities} here");
+    cmd->add_option("--noise", opts->noise,
+                    "measurement noise sigma [m] (default 0.005, Kinect depth quantisation)");
+    cmd->callback([&action, opts] { action = [opts] { return run_fit(*opts); }; });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -37,6 +146,11 @@ int main(int argc, char** argv) {
 
     Action action;
     add_info(app, action);
+    add_run(app, action);
+    add_simulate(app, action);
+    add_push_points(app, action);
+    add_eval(app, action);
+    add_fit(app, action);
 
     try {
         app.parse(argc, argv);

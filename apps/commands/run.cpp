@@ -1,0 +1,170 @@
+// `articulate run`: the Katz 2013 pipeline on a sequence, writing model.json, model.urdf,
+// joint_states.csv and overlay images into the output folder.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <unistd.h>
+
+#include "articulate/core/error.hpp"
+#include "articulate/eval/tracks_csv.hpp"
+#include "articulate/io/frame_source.hpp"
+#include "articulate/io/model_io.hpp"
+#include "articulate/pipeline/katz2013.hpp"
+#include "articulate/report/overlay.hpp"
+#include "commands/commands.hpp"
+
+namespace articulate::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+pipeline::Katz2013Config make_config(const RunOptions& o) {
+    pipeline::Katz2013Config c;
+    if (o.tracker == "klt") {
+        c.tracker = pipeline::Katz2013Config::Tracker::Klt;
+    } else if (o.tracker == "sift") {
+        c.tracker = pipeline::Katz2013Config::Tracker::Sift;
+    } else {
+        throw InputError("--tracker", "must be klt or sift, not '" + o.tracker + "'");
+    }
+    if (o.epsilon_motion) c.segmentation.epsilon_motion = *o.epsilon_motion;
+    if (o.max_features) c.klt.max_features = c.sift.klt.max_features = *o.max_features;
+    if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
+    if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
+    if (o.smoothing_half_window) c.segmentation.smoothing_half_window = *o.smoothing_half_window;
+    if (o.max_violation_fraction)
+        c.segmentation.max_violation_fraction = *o.max_violation_fraction;
+    c.max_frames = o.max_frames;
+    std::string why;
+    if (!c.is_valid(&why)) throw InputError("", "invalid option: " + why);
+    return c;
+}
+
+std::string vec3(const Eigen::Vector3d& v) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(4) << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+    return s.str();
+}
+
+void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
+    out << "frames: " << r.tracks.num_frames() << "\n";
+    out << "features: " << r.tracks.num_features() << " tracked, " << r.segmentation.num_dropped
+        << " dropped\n";
+    out << "segmentation: " << r.segmentation.message;
+    if (r.num_rigid_merges > 0) out << "; " << r.num_rigid_merges << " rigidly joined bodies merged";
+    out << "\n";
+    out << "bodies: " << r.model.bodies.size() << "\n";
+    for (const Body& b : r.model.bodies)
+        out << "  body " << b.id << " (" << b.name << "): " << b.num_features << " features\n";
+    out << "joints: " << r.model.joints.size() << "\n";
+    for (const Joint& j : r.model.joints) {
+        out << "  " << j.parent << " -> " << j.child << ": " << to_string(j.type);
+        if (j.type == JointType::Revolute || j.type == JointType::Prismatic)
+            out << " axis " << vec3(j.axis) << " origin " << vec3(j.origin);
+        out << " confidence " << std::fixed << std::setprecision(3) << j.confidence << "\n";
+    }
+    if (!r.articulation_observed) out << "no articulation observed: " << r.message << "\n";
+}
+
+/// Moves every entry of `staging` into `out` (replacing what is there) and removes `staging`:
+/// readers see either the old or the new version of each file, never half of one.
+void publish(const fs::path& staging, const fs::path& out) {
+    fs::create_directories(out);
+    for (const auto& entry : fs::directory_iterator(staging)) {
+        const fs::path target = out / entry.path().filename();
+        if (fs::exists(target) && fs::is_directory(target)) fs::remove_all(target);
+        fs::rename(entry.path(), target);
+    }
+    fs::remove_all(staging);
+}
+
+}  // namespace
+
+int run_run(const RunOptions& options) {
+    const pipeline::Katz2013Config config = make_config(options);
+    if (options.overlay_every < 0) throw InputError("--overlay-every", "must be >= 0");
+    const fs::path out = options.out;
+    if (fs::exists(out) && !fs::is_directory(out))
+        throw InputError(out.string(), "exists and is not a folder");
+
+    std::unique_ptr<io::FrameSource> source = io::open_frame_source(options.sequence);
+    if (!source->has_depth())
+        throw InputError(options.sequence, "has no depth images; `run` (Katz 2013) needs RGB-D");
+
+    int last_percent = -1;
+    const auto progress = [&](const std::string& stage, int done, int total) {
+        if (stage != "tracking") {
+            if (done == 0) std::cerr << stage << "...\n";
+            return;
+        }
+        const int percent = total > 0 ? 100 * done / total : -1;
+        if (total > 0 && percent / 10 == last_percent / 10 && done != total) return;
+        last_percent = percent;
+        std::cerr << "tracking (" << options.tracker << "): frame " << done;
+        if (total > 0) std::cerr << "/" << total;
+        std::cerr << "\n";
+    };
+    pipeline::PipelineResult result = pipeline::run_katz2013(*source, config, progress);
+
+    // Everything goes to a staging folder beside the output first.
+    fs::path parent = fs::absolute(out).parent_path();
+    fs::create_directories(parent);
+    const fs::path staging =
+        parent / ("." + fs::absolute(out).filename().string() + ".staging-" + std::to_string(getpid()));
+    fs::remove_all(staging);
+    fs::create_directories(staging);
+    try {
+        io::write_model_json(staging / "model.json", result.model);
+        io::write_model_urdf(staging / "model.urdf", result.model);
+        io::write_joint_states_csv(staging / "joint_states.csv", result.model, result.timestamps);
+        // The features and their bodies, so that `articulate eval RUN_DIR SEQUENCE_DIR` can score
+        // the segmentation against the sequence's label images.
+        eval::write_tracks_csv(staging / "tracks.csv", result.tracks, result.labels);
+        int overlays = 0;
+        double overlay_seconds = 0.0;
+        if (options.overlay_every > 0) {
+            std::cerr << "overlays...\n";
+            const auto t0 = std::chrono::steady_clock::now();
+            report::OverlayConfig oc;
+            oc.every = options.overlay_every;
+            overlays = report::write_overlays(*source, result.tracks, result.labels, result.model,
+                                              staging / "overlay", oc);
+            overlay_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+        publish(staging, out);
+        result.timings.push_back({"overlays", overlay_seconds});
+        std::cerr << "wrote " << (out / "model.json").string() << ", model.urdf, joint_states.csv";
+        if (overlays > 0) std::cerr << ", " << overlays << " overlay images";
+        std::cerr << "\n";
+    } catch (...) {
+        std::error_code ec;
+        fs::remove_all(staging, ec);
+        throw;
+    }
+
+    print_summary(result, std::cout);
+    if (options.timing) {
+        double total = 0.0;
+        const int frames = std::max(1, result.tracks.num_frames());
+        for (const auto& t : result.timings) {
+            total += t.seconds;
+            std::cerr << "timing: " << std::left << std::setw(13) << t.stage << std::right
+                      << std::fixed << std::setprecision(4) << t.seconds << " s";
+            if (t.stage == "tracking")
+                std::cerr << " (" << std::setprecision(2) << 1000.0 * t.seconds / frames
+                          << " ms/frame)";
+            std::cerr << "\n";
+        }
+        std::cerr << "timing: total        " << std::setprecision(4) << total << " s\n";
+    }
+    return 0;
+}
+
+}  // namespace articulate::cli

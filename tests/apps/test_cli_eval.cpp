@@ -1,0 +1,143 @@
+// `articulate eval`: a model against ground truth files, a run folder against a sequence folder
+// (with tracks.csv and label images), bad input, and the suite machinery on real logs.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "articulate/eval/tracks_csv.hpp"
+#include "articulate/io/model_io.hpp"
+#include "common/test_support.hpp"
+
+namespace articulate {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A static body and a drawer that slides 1 cm per frame along x.
+KinematicModel drawer_model(double speed, JointType type = JointType::Prismatic) {
+    KinematicModel m;
+    Body fixed, drawer;
+    fixed.name = "static";
+    drawer.id = 1;
+    drawer.name = "drawer";
+    Joint j;
+    j.child = 1;
+    j.type = type;
+    j.axis = Eigen::Vector3d::UnitX();
+    j.origin = Eigen::Vector3d(0, 0, 1);
+    for (int t = 0; t < 4; ++t) {
+        fixed.trajectory.push_back(Pose::Identity());
+        drawer.trajectory.push_back(Pose(Eigen::Translation3d(speed * t, 0, 1)));
+        j.values.push_back(speed * t);
+    }
+    j.confidence = 1.0;
+    j.probabilities[type] = 1.0;
+    m.bodies = {fixed, drawer};
+    m.joints = {j};
+    return m;
+}
+
+TEST(CliEval, ModelAgainstGroundTruthFilesPrintsAndWritesJson) {
+    test::TempDir dir;
+    io::write_model_json(dir / "model.json", drawer_model(0.011));
+    io::write_model_json(dir / "truth.json", drawer_model(0.010));
+    const auto r =
+        test::run_cli({"eval", (dir / "model.json").string(), (dir / "truth.json").string(),
+                       "--json", (dir / "out.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("joint type accuracy: 1/1"), std::string::npos) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(test::read_text(dir / "out.json"));
+    // 10 % too fast over frames 0..3: RMSE of 0.001 t [m] = sqrt((1 + 4 + 9) / 4) mm.
+    EXPECT_NEAR(j["joints"][0]["value_rmse"].get<double>(), std::sqrt(14.0 / 4.0), 1e-6);
+    EXPECT_EQ(j["summary"]["joint_type_accuracy"], 1.0);
+    EXPECT_EQ(j["matching"], "trajectory");
+}
+
+TEST(CliEval, RunFolderAgainstSequenceFolderScoresTheSegmentation) {
+    test::TempDir dir;
+    const fs::path run = dir / "run", seq = dir / "seq";
+    fs::create_directories(run);
+    fs::create_directories(seq / "labels");
+    io::write_model_json(run / "model.json", drawer_model(0.01));
+    io::write_model_json(seq / "ground_truth.json", drawer_model(0.01));
+    // Label images: the drawer covers x in [20, 39]; features: 4 on it, 4 on the background,
+    // one background feature wrongly given to the drawer.
+    for (int t = 0; t < 4; ++t) {
+        cv::Mat labels = cv::Mat::zeros(40, 60, CV_16UC1);
+        labels(cv::Rect(20, 10, 20, 20)).setTo(1);
+        char name[32];
+        std::snprintf(name, sizeof name, "%06d.png", t);
+        ASSERT_TRUE(cv::imwrite((seq / "labels" / name).string(), labels));
+    }
+    const std::vector<Eigen::Vector2f> px{{20, 10}, {39, 10}, {39, 29}, {20, 29}, {2, 2},
+                                          {50, 35}, {5, 30},  {55, 5},  {45, 20}};
+    std::vector<int> est{1, 1, 1, 1, 0, 0, 0, 0, 1};
+    FeatureTracks tracks(static_cast<int>(px.size()), 4);
+    for (int f = 0; f < tracks.num_features(); ++f)
+        for (int t = 0; t < 4; ++t) {
+            tracks.at(f, t).seen = true;
+            tracks.at(f, t).pixel = px[static_cast<size_t>(f)];
+        }
+    eval::write_tracks_csv(run / "tracks.csv", tracks, est);
+    const auto r = test::run_cli({"eval", run.string(), seq.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(test::read_text(run / "eval.json"));
+    EXPECT_EQ(j["matching"], "overlap");
+    const double ari = j["summary"]["adjusted_rand_index"].get<double>();
+    EXPECT_GT(ari, 0.0);
+    EXPECT_LT(ari, 1.0);
+    // The drawer's hull reaches out to (45, 20): every true drawer pixel is covered.
+    EXPECT_DOUBLE_EQ(j["bodies"][1]["pixels"]["recall"].get<double>(), 1.0);
+    EXPECT_LT(j["bodies"][1]["pixels"]["precision"].get<double>(), 1.0);
+}
+
+TEST(CliEval, BadInputExitsTwoAndNamesTheFile) {
+    test::TempDir dir;
+    io::write_model_json(dir / "truth.json", drawer_model(0.01));
+    test::write_text(dir / "broken.json", "{\"bodies\": [");
+    auto r = test::run_cli({"eval", (dir / "broken.json").string(), (dir / "truth.json").string(),
+                            "--json", (dir / "out.json").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("broken.json"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.json"));
+    r = test::run_cli({"eval", (dir / "missing.json").string(), (dir / "truth.json").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+    r = test::run_cli({"eval", (dir / "truth.json").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    r = test::run_cli({"eval", "--suite", "nonsense"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("unknown suite"), std::string::npos) << r.err;
+    // A malformed tracks.csv in a run folder is bad input too.
+    fs::create_directories(dir / "run");
+    fs::create_directories(dir / "seq");
+    io::write_model_json(dir / "run" / "model.json", drawer_model(0.01));
+    io::write_model_json(dir / "seq" / "ground_truth.json", drawer_model(0.01));
+    test::write_text(dir / "run" / "tracks.csv", "feature,frame,u,v,x,y,z,label\n0,0,a,1,,,,0\n");
+    r = test::run_cli({"eval", (dir / "run").string(), (dir / "seq").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("tracks.csv:2"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "run" / "eval.json"));
+}
+
+TEST(CliEval, LogsSuitePrintsTheMechanismTable) {
+    ARTICULATE_REQUIRE_DATA(logs, "articulation-logs");
+    test::TempDir dir;
+    const auto r = test::run_cli({"eval", "--suite", "logs", "--data", logs.parent_path().string(),
+                                  "--json", (dir / "logs.json").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("| cabinet_one | revolute | 10 |"), std::string::npos) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(test::read_text(dir / "logs.json"));
+    EXPECT_EQ(j["cases"][0]["logs"]["logs"].size(), 50u);
+}
+
+TEST(CliEval, SuiteExitsNonZeroWhenACaseCannotRun) {
+    test::TempDir dir;  // no data folder: the logs case cannot run
+    const auto r = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string()});
+    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+    EXPECT_NE(r.out.find("could not run"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace articulate

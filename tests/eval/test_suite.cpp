@@ -1,0 +1,109 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "articulate/core/error.hpp"
+#include "articulate/eval/suite.hpp"
+#include "common/test_support.hpp"
+
+namespace articulate::eval {
+namespace {
+
+TEST(Suite, FullSuiteListsEveryBuiltInSceneAtEverySeedAndNoiseAndTheRealData) {
+    test::TempDir data;
+    std::filesystem::create_directories(data / "partnet-mobility" / "A" / "1");
+    std::filesystem::create_directories(data / "partnet-mobility" / "B" / "2");
+    test::write_text(data / "partnet-mobility" / "A" / "1" / "mobility.urdf", "<robot/>");
+    test::write_text(data / "partnet-mobility" / "B" / "2" / "mobility.urdf", "<robot/>");
+    const std::vector<SuiteCase> cases = make_suite("full", data.path(), 12);
+    const size_t scenes = sim::builtin_scene_names().size();
+    ASSERT_EQ(cases.size(), scenes * 9 + 2 + 1);
+    EXPECT_EQ(cases.front().simulate.frames, 12);
+    EXPECT_EQ(cases[1].simulate.depth_noise_scale, 1.0);
+    EXPECT_EQ(cases[3].simulate.seed, 2u);
+    EXPECT_EQ(cases[scenes * 9].kind, SuiteCase::Kind::Urdf);
+    EXPECT_EQ(cases[scenes * 9].scene, "A/1");
+    EXPECT_EQ(cases.back().kind, SuiteCase::Kind::Logs);
+    EXPECT_THROW(make_suite("nonsense", data.path()), InputError);
+    // Without the data folder the PartNet case is still listed, so that it fails visibly.
+    EXPECT_EQ(make_suite("partnet", data / "none").size(), 1u);
+}
+
+KinematicModel one_door(double angle_scale) {
+    KinematicModel m;
+    Body fixed, door;
+    door.id = 1;
+    Joint j;
+    j.child = 1;
+    j.type = JointType::Revolute;
+    j.axis = Eigen::Vector3d::UnitY();
+    j.origin = Eigen::Vector3d(0, 0, 1);
+    for (int t = 0; t < 10; ++t) {
+        fixed.trajectory.push_back(Pose::Identity());
+        Pose T = Pose::Identity();
+        T.linear() =
+            Eigen::AngleAxisd(0.05 * t * angle_scale, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        T.translation() = j.origin - T.linear() * j.origin;
+        door.trajectory.push_back(T * Pose(Eigen::Translation3d(0.3, 0, 1)));
+        j.values.push_back(0.05 * t * angle_scale);
+    }
+    m.bodies = {fixed, door};
+    m.joints = {j};
+    return m;
+}
+
+TEST(Suite, RunnerFailuresAreCountedAndTablesAggregateTheCases) {
+    std::vector<SuiteCase> cases(3);
+    cases[0].name = "good";
+    cases[1].name = "slightly off";
+    cases[2].name = "broken";
+    const CaseRunner fake = [](const SuiteCase& c) {
+        if (c.name == "broken") throw std::runtime_error("renderer exploded");
+        CaseResult r;
+        r.name = c.name;
+        r.kind = "sim";
+        r.ok = true;
+        r.frames = 10;
+        r.pipeline_seconds = 0.5;
+        r.timings = {{"tracking", 0.2}, {"kinematics", 0.1}};
+        r.evaluation =
+            evaluate_model(one_door(c.name == "good" ? 1.0 : 1.2), one_door(1.0), EvalConfig{});
+        return r;
+    };
+    const SuiteResult r = run_suite("fake", cases, fake);
+    EXPECT_EQ(r.failures, 1);
+    ASSERT_EQ(r.cases.size(), 3u);
+    EXPECT_FALSE(r.cases[2].ok);
+    EXPECT_NE(r.cases[2].message.find("renderer exploded"), std::string::npos);
+    const std::string md = to_markdown(r);
+    EXPECT_NE(md.find("| broken | could not run: renderer exploded"), std::string::npos) << md;
+    EXPECT_NE(md.find("| good | 10 |"), std::string::npos) << md;
+    // Two scored runs, both revolute joints typed right: 2 / 2 in the summary row.
+    EXPECT_NE(md.find("| 3 (1) | 2 / 2 = 1.00 |"), std::string::npos) << md;
+    // The runtime table: tracking 0.2 s over 10 frames = 20 ms per frame in both runs.
+    EXPECT_NE(md.find("| tracking | 20.00 |"), std::string::npos) << md;
+    // The value error of the 20 % faster estimate: RMS of 0.2 * 0.05 t over t = 0..9, in deg.
+    double sum = 0;
+    for (int t = 0; t < 10; ++t) sum += std::pow(0.2 * 0.05 * t, 2);
+    EXPECT_NEAR(r.cases[1].evaluation->mean_value_rmse_deg(), std::sqrt(sum / 10) * 180 / M_PI,
+                1e-9);
+    const nlohmann::json j = to_json(r);
+    EXPECT_EQ(j["failures"], 1);
+    EXPECT_EQ(j["cases"][0]["evaluation"]["summary"]["joint_type_accuracy"], 1.0);
+    EXPECT_FALSE(j["cases"][2]["ok"].get<bool>());
+}
+
+TEST(Suite, CaseThatCannotRunReportsWhy) {
+    SuiteCase c;
+    c.name = "missing scene";
+    c.simulate.scene = "no-such-scene";
+    test::TempDir work;
+    SuiteOptions options;
+    options.work_dir = work.path();
+    const CaseResult r = run_case(c, options);
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.message.find("no-such-scene"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace articulate::eval
