@@ -38,6 +38,7 @@ foreach(stage IN LISTS ARTICULATE_STAGES)
 endforeach()
 
 add_subdirectory(apps)
+add_subdirectory(examples)
 
 if(ARTICULATE_BUILD_TESTS)
   enable_testing()

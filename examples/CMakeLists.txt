@@ -1,0 +1,3 @@
+add_executable(example_quickstart quickstart.cpp)
+target_link_libraries(example_quickstart PRIVATE articulate::pipeline articulate::io)
+articulate_set_warnings(example_quickstart)
