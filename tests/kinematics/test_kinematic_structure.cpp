@@ -195,3 +195,53 @@ TEST(KinematicStructure, BadInputReportsWhy) {
 
 }  // namespace
 }  // namespace articulate::kinematics
+
+namespace articulate::kinematics {
+namespace {
+
+// Two drawers on parallel rails, opened one after the other, under Kinect noise: each drawer's
+// motion is prismatic against the static body and also against the other drawer, so only the
+// comparison of each drawer's own evidence (and the tie rule) hangs both from body 0.
+TEST(KinematicStructure, ParallelDrawersBothHangFromTheStaticBody) {
+    const int frames = 60;
+    std::mt19937 rng(5);
+    const Eigen::Vector3d rail = Eigen::Vector3d(0.1, -0.2, -1.0).normalized();
+    std::vector<std::vector<Eigen::Vector3d>> parts{
+        test::patch({-0.8, -0.6, 2.4}, {1.6, 0, 0}, {0, 1.2, 0.1}, 40, rng),   // static
+        test::patch({-0.3, 0.0, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng),  // upper drawer
+        test::patch({-0.3, 0.3, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng)}; // lower drawer
+    FeatureTracks tracks;
+    std::vector<int> labels;
+    for (size_t b = 0; b < parts.size(); ++b)
+        for (size_t i = 0; i < parts[b].size(); ++i) {
+            tracks.add_feature();
+            labels.push_back(static_cast<int>(b));
+        }
+    for (int t = 0; t < frames; ++t) {
+        tracks.add_frame();
+        const double s = static_cast<double>(t) / (frames - 1);
+        const std::vector<Pose, Eigen::aligned_allocator<Pose>> M{
+            Pose::Identity(), test::translation_along(rail, 0.25 * std::min(1.0, 2.0 * s)),
+            test::translation_along(rail, 0.25 * std::max(0.0, 2.0 * s - 1.0))};
+        int f = 0;
+        for (size_t b = 0; b < parts.size(); ++b)
+            for (const auto& x : parts[b]) {
+                TrackObservation& o = tracks.at(f++, t);
+                o.seen = o.has_point = true;
+                o.point = test::kinect_measure(M[b] * x, rng).cast<float>();
+            }
+    }
+    const auto poses = motion::estimate_body_poses(tracks, labels, 3, {});
+    const KinematicsResult r = estimate_kinematics(tracks, labels, poses.T_camera_body, {});
+    ASSERT_TRUE(r.ok) << r.message;
+    for (int child : {1, 2}) {
+        const Joint* j = joint_of(r.model, child);
+        ASSERT_NE(j, nullptr);
+        EXPECT_EQ(j->parent, 0) << "drawer " << child;
+        EXPECT_EQ(j->type, JointType::Prismatic) << "drawer " << child;
+        EXPECT_LT(test::axis_angle_deg(j->axis, rail), 2.0);
+    }
+}
+
+}  // namespace
+}  // namespace articulate::kinematics
