@@ -1,5 +1,5 @@
 // `articulate run` end to end on simulated scenes with ground truth (`articulate simulate`),
-// plus the no-articulation and bad-input cases. Errors use the DESIGN.md definitions: axis
+// plus the no-articulation and bad-input cases. Errors use the docs/eval.md definitions: axis
 // angle error acos(|a . b|); revolute axis position error = distance of the estimated axis
 // line from the true axis point nearest the moving body.
 #include <cmath>

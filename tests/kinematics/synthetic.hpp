@@ -54,7 +54,7 @@ inline std::vector<Eigen::Vector3d> patch(const Eigen::Vector3d& c, const Eigen:
     return p;
 }
 
-/// Kinect-style measurement of a camera-frame point (Katz 2013; DESIGN.md): disparity
+/// Kinect-style measurement of a camera-frame point (Katz 2013; docs/sim.md): disparity
 /// d = f b / z with f = 575 px, b = 0.075 m, jittered by sigma_px and quantised to 1/8 px (about
 /// 1.5 cm depth steps at 2 m); the pixel jittered by 0.3 px; the point back-projected on its ray.
 inline Eigen::Vector3d kinect_measure(const Eigen::Vector3d& x, std::mt19937& rng,
@@ -82,7 +82,7 @@ inline double line_distance(const Eigen::Vector3d& p1, const Eigen::Vector3d& a1
     return std::abs((p2 - p1).dot(n.normalized()));
 }
 
-/// Axis position error as DESIGN.md defines it: distance from the true axis point nearest the
+/// Axis position error as docs/eval.md defines it: distance from the true axis point nearest the
 /// body's centroid to the estimated axis line.
 inline double axis_position_error(const Eigen::Vector3d& p_true, const Eigen::Vector3d& a_true,
                                   const Eigen::Vector3d& p_est, const Eigen::Vector3d& a_est,
