@@ -11,5 +11,7 @@ foreach(src IN LISTS bench_sources)
     endif()
   endforeach()
   target_link_libraries(${name} PRIVATE benchmark::benchmark)
+  # Benchmarks reuse the tests' synthetic-data headers (tests/<stage>/*.hpp).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   articulate_set_warnings(${name})
 endforeach()

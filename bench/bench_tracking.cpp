@@ -2,6 +2,8 @@
 // forward-backward check and lifting) and a SIFT keyframe (detection + matching against the
 // feature bank), on a textured image moving by a known sub-pixel shift with constant depth.
 #include <benchmark/benchmark.h>
+
+#include "tracking/synthetic_images.hpp"  // the trackers' test images
 #include <opencv2/imgproc.hpp>
 
 #include "articulate/tracking/klt_tracker.hpp"
@@ -11,23 +13,8 @@ using namespace articulate;
 
 namespace {
 
-cv::Mat texture(int w, int h) {
-    cv::RNG rng(3);
-    cv::Mat acc(h, w, CV_32FC3, cv::Scalar::all(0));
-    for (int cell : {40, 16, 6}) {
-        cv::Mat small(h / cell + 2, w / cell + 2, CV_32FC3);
-        rng.fill(small, cv::RNG::UNIFORM, 0.0, 1.0);
-        cv::Mat big;
-        cv::resize(small, big, cv::Size(w + 2 * cell, h + 2 * cell), 0, 0, cv::INTER_CUBIC);
-        acc += big(cv::Rect(cell, cell, w, h));
-    }
-    cv::Mat out;
-    acc.convertTo(out, CV_8UC3, 255.0 / 3.0);
-    return out;
-}
-
 std::vector<RgbdFrame> frames(int count) {
-    const cv::Mat tex = texture(800, 600);
+    const cv::Mat tex = test::random_texture(800, 600, 3);
     const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(1.5f));
     std::vector<RgbdFrame> out;
     for (int t = 0; t < count; ++t) {
