@@ -43,6 +43,12 @@ void add_run(CLI::App& app, Action& action) {
     cmd->add_option("--epsilon", opts->epsilon_motion,
                     "clustering threshold [m] on pairwise distance change (default 0.02)");
     cmd->add_option("--max-features", opts->max_features, "features tracked at once (default 400)");
+    cmd->add_option("--detection-grid", opts->detection_grid,
+                    "detect corners per cell of an n x n grid, each with its own threshold "
+                    "(default 6)");
+    cmd->add_option("--redetect-interval", opts->redetect_interval,
+                    "also detect new corners every n frames (default 3; 0: only when features "
+                    "are lost)");
     cmd->add_option("--keyframe-interval", opts->keyframe_interval,
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,

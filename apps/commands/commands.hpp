@@ -23,6 +23,8 @@ struct RunOptions {
     int max_frames = 0;            ///< 0 = all
     std::optional<double> epsilon_motion;  ///< [m] override of the clustering threshold
     std::optional<int> max_features;
+    std::optional<int> detection_grid;
+    std::optional<int> redetect_interval;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;
     std::optional<int> smoothing_half_window;

@@ -35,6 +35,8 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     }
     if (o.epsilon_motion) c.segmentation.epsilon_motion = *o.epsilon_motion;
     if (o.max_features) c.klt.max_features = c.sift.klt.max_features = *o.max_features;
+    if (o.detection_grid) c.klt.detection_grid = c.sift.klt.detection_grid = *o.detection_grid;
+    if (o.redetect_interval) c.klt.redetect_interval = *o.redetect_interval;
     if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
     if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
     if (o.smoothing_half_window) c.segmentation.smoothing_half_window = *o.smoothing_half_window;
@@ -56,6 +58,11 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
     out << "frames: " << r.tracks.num_frames() << "\n";
     out << "features: " << r.tracks.num_features() << " tracked, " << r.segmentation.num_dropped
         << " dropped\n";
+    const tracking::TrackingStats& t = r.tracking;
+    out << "tracking: " << t.features_created << " features started in " << t.redetections
+        << " detections, " << t.lost_forward_backward << " lost (forward-backward), "
+        << t.lost_out_of_image << " left the image, " << t.revived << " revived, "
+        << t.observations_without_depth << " observations without depth\n";
     out << "segmentation: " << r.segmentation.message;
     if (r.num_rigid_merges > 0) out << "; " << r.num_rigid_merges << " rigidly joined bodies merged";
     out << "\n";

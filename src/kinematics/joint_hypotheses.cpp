@@ -100,6 +100,71 @@ int prismatic_residuals(const Data& d, const Eigen::Vector3d& a, double thr,
     return inliers;
 }
 
+double median(std::vector<double>& v) {
+    auto mid = v.begin() + static_cast<long>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+}
+
+/// Residuals of the axial coordinates s_i(k) = a . p_i(k) against the model s_i(k) = c_i + d(k)
+/// (one offset per trajectory, one displacement per frame) over the observations within thr of
+/// their line; NaN elsewhere, +inf for observations off their line. d starts from the median
+/// frame-to-frame steps, chained, and is refined with c by rounds of Tukey's median polish
+/// (which alone stalls when trajectories cover different parts of the stroke).
+std::vector<std::vector<double>> axial_residuals(const Data& d, const Eigen::Vector3d& a,
+                                                 const std::vector<std::vector<double>>& e2,
+                                                 double thr) {
+    const double nan = std::nan("");
+    const size_t n = d.trajs.size(), frames = static_cast<size_t>(d.frames);
+    std::vector<std::vector<double>> s(n, std::vector<double>(frames, nan));
+    for (size_t i = 0; i < n; ++i)
+        for (size_t k = 0; k < frames; ++k)
+            if (d.key[i][k].allFinite() && e2[i][k] <= thr * thr) s[i][k] = a.dot(d.key[i][k]);
+    std::vector<double> disp(frames, nan), buffer;
+    std::vector<size_t> last(n, frames);  // each trajectory's previous observed frame
+    double current = 0.0;
+    size_t previous = frames;  // previous frame with a displacement
+    for (size_t k = 0; k < frames; ++k) {
+        buffer.clear();
+        bool seen = false;
+        for (size_t i = 0; i < n; ++i) {
+            if (!std::isfinite(s[i][k])) continue;
+            seen = true;
+            if (last[i] < frames && last[i] == previous) buffer.push_back(s[i][k] - s[i][last[i]]);
+        }
+        if (!seen) continue;
+        if (!buffer.empty()) current += median(buffer);
+        disp[k] = current;
+        previous = k;
+        for (size_t i = 0; i < n; ++i)
+            if (std::isfinite(s[i][k])) last[i] = k;
+    }
+    std::vector<double> offset(n, 0.0);
+    for (int round = 0; round < 3; ++round) {
+        for (size_t i = 0; i < n; ++i) {  // the offsets c_i
+            buffer.clear();
+            for (size_t k = 0; k < frames; ++k)
+                if (std::isfinite(s[i][k])) buffer.push_back(s[i][k] - disp[k]);
+            if (!buffer.empty()) offset[i] = median(buffer);
+        }
+        for (size_t k = 0; k < frames; ++k) {  // the displacements d(k)
+            buffer.clear();
+            for (size_t i = 0; i < n; ++i)
+                if (std::isfinite(s[i][k])) buffer.push_back(s[i][k] - offset[i]);
+            if (!buffer.empty()) disp[k] = median(buffer);
+        }
+    }
+    std::vector<std::vector<double>> r(n, std::vector<double>(frames, nan));
+    for (size_t i = 0; i < n; ++i)
+        for (size_t k = 0; k < frames; ++k) {
+            if (std::isfinite(s[i][k]))
+                r[i][k] = s[i][k] - offset[i] - disp[k];
+            else if (d.key[i][k].allFinite())
+                r[i][k] = std::numeric_limits<double>::infinity();
+        }
+    return r;
+}
+
 /// Prismatic: RANSAC over directions drawn from pairs of observations of one trajectory, every
 /// trajectory a line with that direction; refined by the principal component of the inliers.
 }  // namespace
@@ -156,22 +221,22 @@ Hypothesis prismatic_hypothesis(const Data& d, const JointFitConfig& config, con
         a = next.dot(a) < 0 ? Eigen::Vector3d(-next) : next;
     }
     prismatic_residuals(d, a, thr, &e2, &travel);
-    // Katz 2013: the trajectories of a translating body have about equal length; one that does
-    // not counts against the model entirely.
-    std::vector<double> sorted = travel;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),
-                     sorted.end());
-    const double median_travel = sorted[sorted.size() / 2];
+    // Katz 2013: the trajectories of a translating body have about equal length. Tracks start
+    // and end at different frames (re-detection, occlusion, features leaving the view), so
+    // the rule is applied frame by frame: every point moves by the same displacement along
+    // the axis, a . p_i(k) = c_i + d(k). An observation off that common displacement by more
+    // than the inlier threshold counts against the model.
+    const std::vector<std::vector<double>> axial = axial_residuals(d, a, e2, thr);
     h.log_lik = 0.0;
     int inliers = 0;
     for (size_t i = 0; i < d.trajs.size(); ++i) {
-        const bool equal_length = std::abs(travel[i] - median_travel) <= 2.0 * thr;
-        for (double e : e2[i]) {
+        for (size_t k = 0; k < e2[i].size(); ++k) {
+            const double e = e2[i][k];
             if (!std::isfinite(e)) continue;
-            const bool in = equal_length && e <= thr * thr;
+            const bool along = std::abs(axial[i][k]) <= thr;
+            const bool in = along && e <= thr * thr;
             inliers += in ? 1 : 0;
-            h.log_lik +=
-                dens.mix(equal_length ? dens.latent(travel[i]) + dens.gauss(2, e) : kNegInf);
+            h.log_lik += dens.mix(along ? dens.latent(travel[i]) + dens.gauss(2, e) : kNegInf);
         }
         h.num_params += 2.0;  // the line's perpendicular offset
     }

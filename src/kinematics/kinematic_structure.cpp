@@ -88,6 +88,10 @@ bool KinematicsConfig::is_valid(std::string* why) const {
         if (why) *why = "min_connected_probability must lie in [0, 1]";
         return false;
     }
+    if (!(root_preference >= 0.0 && root_preference <= 1.0)) {
+        if (why) *why = "root_preference must lie in [0, 1] (1: no preference)";
+        return false;
+    }
     return true;
 }
 
@@ -152,8 +156,11 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
         for (JointType t : {JointType::Rigid, JointType::Prismatic, JointType::Revolute})
             if (r.fitness[static_cast<size_t>(t)] >= config.joint.min_fitness)
                 best = std::min(best, r.bic[static_cast<size_t>(t)]);
-        return std::isfinite(best)
-                   ? 0.5 * (r.bic[static_cast<size_t>(JointType::Disconnected)] - best)
+        // Per observation, so that candidate parents seen with the child in different numbers
+        // of frames compare on the same footing.
+        return std::isfinite(best) && r.num_observations > 0
+                   ? 0.5 * (r.bic[static_cast<size_t>(JointType::Disconnected)] - best) /
+                         static_cast<double>(r.num_observations)
                    : none;
     };
     std::vector<double> weight(static_cast<size_t>(B * B),
@@ -181,6 +188,12 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
                     best_v = v;
                 }
         }
+        // Between parents the data cannot tell apart, the static body: two drawers sliding on
+        // parallel rails also move prismatically relative to each other, yet hang from the
+        // cabinet.
+        if (best_v >= 0 && best_u != 0 && best_w > 0.0 &&
+            weight[static_cast<size_t>(best_v)] >= config.root_preference * best_w)
+            best_u = 0;
         if (best_v >= 0) {
             const JointFitResult& r = fit_pair(best_u, best_v);
             result.model.joints.push_back(

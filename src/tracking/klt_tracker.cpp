@@ -42,6 +42,14 @@ bool KltConfig::is_valid(std::string* why) const {
     };
     if (max_features < 1) return fail("max_features must be >= 1");
     if (!(quality_level > 0.0 && quality_level < 1.0)) return fail("quality_level must be in (0, 1)");
+    if (!(motion_boost >= 1.0)) return fail("motion_boost must be >= 1 (1: off)");
+    if (!(motion_threshold >= 0.0)) return fail("motion_threshold must be >= 0");
+    if (!(motion_cell_fraction >= 0.0 && motion_cell_fraction <= 1.0))
+        return fail("motion_cell_fraction must be in [0, 1]");
+    if (!(clahe_clip_limit >= 0.0)) return fail("clahe_clip_limit must be >= 0 (0: off)");
+    if (clahe_tiles < 1) return fail("clahe_tiles must be >= 1");
+    if (!(min_quality_level >= 0.0 && min_quality_level < 1.0))
+        return fail("min_quality_level must be in [0, 1)");
     if (!(min_distance >= 0.0)) return fail("min_distance must be >= 0");
     if (block_size < 3) return fail("block_size must be >= 3");
     if (detection_grid < 1) return fail("detection_grid must be >= 1");
@@ -62,6 +70,7 @@ struct KltTracker::Impl {
     std::vector<Track> tracks;
     std::vector<int> active;  ///< ids tracked into the last frame
     cv::Mat prev_grey, cur_grey, cur_bgr, cur_depth;
+    cv::Ptr<cv::CLAHE> clahe;
     int frame = -1;
 
     bool inside(const cv::Point2f& p) const {
@@ -127,10 +136,43 @@ struct KltTracker::Impl {
     }
 
     // Shi-Tomasi corners away from the features already tracked (Katz 2013: lost features are
-    // replaced so that every body keeps enough of them).
+    // replaced so that every body keeps enough of them). The budget is split over the cells of
+    // a grid and each cell is topped up to its own share with its own quality threshold: the
+    // features lost where a lid rises or a drawer comes out are replaced there, on the surface
+    // that appeared, instead of wherever the image has the strongest corners.
+    cv::Rect cell_rect(int gx, int gy) const {
+        const int g = config.detection_grid, w = cur_grey.cols, h = cur_grey.rows;
+        return {gx * w / g, gy * h / g, (gx + 1) * w / g - gx * w / g,
+                (gy + 1) * h / g - gy * h / g};
+    }
+
     void redetect() {
-        const int wanted = config.max_features - static_cast<int>(active.size());
-        if (wanted <= 0) return;
+        const int g = config.detection_grid;
+        const int quota = std::max(1, (config.max_features + g * g - 1) / (g * g));
+        const auto cell_of = [&](const Eigen::Vector2f& px) {
+            const int gx = std::clamp(static_cast<int>(px.x()) * g / cur_grey.cols, 0, g - 1);
+            const int gy = std::clamp(static_cast<int>(px.y()) * g / cur_grey.rows, 0, g - 1);
+            return gy * g + gx;
+        };
+        // Cells where the image changed since the last frame (a body moving, a surface coming
+        // into view) get motion_boost times the share: the bodies that move are what the
+        // clustering and the joints need features on, the still background needs only enough.
+        std::vector<double> share(static_cast<size_t>(g * g), 1.0);
+        if (config.motion_boost > 1.0 && !prev_grey.empty() && g > 1) {
+            cv::Mat changed;
+            cv::absdiff(cur_grey, prev_grey, changed);
+            cv::threshold(changed, changed, config.motion_threshold, 255, cv::THRESH_BINARY);
+            for (int gy = 0; gy < g; ++gy)
+                for (int gx = 0; gx < g; ++gx) {
+                    const cv::Rect cell = cell_rect(gx, gy);
+                    if (cv::countNonZero(changed(cell)) >
+                        config.motion_cell_fraction * static_cast<double>(cell.area()))
+                        share[static_cast<size_t>(gy * g + gx)] = config.motion_boost;
+                }
+        }
+        std::vector<int> alive(static_cast<size_t>(g * g), 0);
+        for (int id : active)
+            ++alive[static_cast<size_t>(cell_of(tracks[static_cast<size_t>(id)].observations.back().pixel))];
         const bool periodic = config.redetect_interval > 0 && frame % config.redetect_interval == 0;
         if (static_cast<double>(active.size()) >=
                 config.redetect_fraction * static_cast<double>(config.max_features) &&
@@ -147,17 +189,34 @@ struct KltTracker::Impl {
                                        static_cast<int>(std::lround(px.y()))),
                        radius, cv::Scalar(0), -1);
         }
+        // Each cell's threshold is relative to its own best corner, but never below
+        // min_quality_level of the image's best: a cell of blank wall or dark background has
+        // only noise "corners", which the forward-backward check drops a frame later.
+        cv::Mat eigen;
+        double image_best = 0.0;
+        if (g > 1) {
+            cv::cornerMinEigenVal(cur_grey, eigen, config.block_size, 3);
+            cv::minMaxLoc(eigen, nullptr, &image_best, nullptr, nullptr, mask);
+        }
         std::vector<cv::Point2f> corners;
-        const int g = config.detection_grid;
-        const int per_cell = std::max(1, (wanted + g * g - 1) / (g * g));
         for (int gy = 0; gy < g; ++gy)
             for (int gx = 0; gx < g; ++gx) {
-                const cv::Rect cell(gx * cur_grey.cols / g, gy * cur_grey.rows / g,
-                                    (gx + 1) * cur_grey.cols / g - gx * cur_grey.cols / g,
-                                    (gy + 1) * cur_grey.rows / g - gy * cur_grey.rows / g);
+                const size_t c = static_cast<size_t>(gy * g + gx);
+                const int wanted =
+                    static_cast<int>(std::lround(quota * share[c])) - alive[c];
+                if (wanted <= 0) continue;
+                const cv::Rect cell = cell_rect(gx, gy);
                 if (cv::countNonZero(mask(cell)) == 0) continue;
+                double quality = config.quality_level;
+                if (g > 1) {
+                    double cell_best = 0.0;
+                    cv::minMaxLoc(eigen(cell), nullptr, &cell_best, nullptr, nullptr, mask(cell));
+                    const double floor = config.min_quality_level * image_best;
+                    if (!(cell_best > floor)) continue;
+                    quality = std::max(quality, floor / cell_best);
+                }
                 std::vector<cv::Point2f> found;
-                cv::goodFeaturesToTrack(cur_grey(cell), found, per_cell, config.quality_level,
+                cv::goodFeaturesToTrack(cur_grey(cell), found, wanted, quality,
                                         config.min_distance, mask(cell), config.block_size);
                 for (const auto& c : found)
                     corners.emplace_back(c.x + static_cast<float>(cell.x),
@@ -190,6 +249,17 @@ void KltTracker::add_frame(const RgbdFrame& frame) {
     ++s.stats.frames;
     cv::Mat grey;  // a new buffer: cvtColor into cur_grey would overwrite prev_grey's data
     cv::cvtColor(frame.rgb, grey, cv::COLOR_BGR2GRAY);
+    // Contrast-limited adaptive histogram equalisation, as visual odometry front ends do before
+    // Shi-Tomasi and Lucas-Kanade: the shaded side of a lid or the dark wheels of a toy get
+    // corners and trackable gradients next to a brightly lit table.
+    if (s.config.clahe_clip_limit > 0.0) {
+        if (!s.clahe)
+            s.clahe = cv::createCLAHE(s.config.clahe_clip_limit,
+                                      cv::Size(s.config.clahe_tiles, s.config.clahe_tiles));
+        cv::Mat equalised;
+        s.clahe->apply(grey, equalised);
+        grey = equalised;
+    }
     s.prev_grey = s.cur_grey;
     s.cur_grey = grey;
     s.cur_bgr = frame.rgb;

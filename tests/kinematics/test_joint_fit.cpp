@@ -158,6 +158,31 @@ TEST(JointFit, PrismaticUnderKinectNoiseWithinTargets) {
     }
 }
 
+// Tracks of a drawer start and end at different frames (re-detection, occlusion): a third of
+// them is seen in the first half only, a third from the middle on. Their travels differ by
+// half the stroke, yet every point moves by the same displacement in the frames it is seen.
+TEST(JointFit, PrismaticWithPartialTrajectories) {
+    const Eigen::Vector3d a = Eigen::Vector3d(0.1, 0.05, -1.0).normalized();
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+        std::mt19937 rng(seed);
+        const auto features = test::patch({-0.2, 0.1, 1.9}, {0.4, 0, 0}, {0, 0.12, 0}, 30, rng);
+        Motion m;
+        for (double s : test::linspace(0.0, 0.25, 60)) m.push_back(test::translation_along(a, s));
+        std::vector<Traj> trajs = test::kinect_measure(test::apply_motion(features, m), rng);
+        const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::nan(""));
+        for (size_t i = 0; i < trajs.size(); ++i)
+            for (size_t t = 0; t < trajs[i].size(); ++t)
+                if ((i % 3 == 1 && t >= 30) || (i % 3 == 2 && t < 30)) trajs[i][t] = nan;
+        const JointFitResult r = fit_joint(trajs, JointFitConfig{});
+        ASSERT_EQ(r.type, JointType::Prismatic)
+            << seed << " fitness " << r.fitness[1] << " " << r.fitness[2] << " bic " << r.bic[1]
+            << " " << r.bic[2] << " radius " << r.radius;
+        EXPECT_GT(r.fitness[static_cast<size_t>(JointType::Prismatic)], 0.9) << seed;
+        EXPECT_LT(test::axis_angle_deg(r.axis, a), 2.0) << seed;
+        EXPECT_NEAR(r.travel, 0.25, 0.02) << seed;
+    }
+}
+
 TEST(JointFit, PosesGiveAxisAndValues) {
     // 7-column logs: the handle's full pose. The axis comes from the relative rotations.
     const Eigen::Vector3d a = Eigen::Vector3d(0.3, 0.1, 1.0).normalized(), p(0.5, -0.4, -0.2);

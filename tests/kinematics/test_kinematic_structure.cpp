@@ -2,6 +2,8 @@
 // camera: body poses from motion::estimate_body_poses, then the joint tree.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <random>
 
 #include "articulate/kinematics/kinematic_structure.hpp"
@@ -229,6 +231,58 @@ TEST(KinematicStructure, ParallelDrawersBothHangFromTheStaticBody) {
                 TrackObservation& o = tracks.at(f++, t);
                 o.seen = o.has_point = true;
                 o.point = test::kinect_measure(M[b] * x, rng).cast<float>();
+            }
+    }
+    const auto poses = motion::estimate_body_poses(tracks, labels, 3, {});
+    const KinematicsResult r = estimate_kinematics(tracks, labels, poses.T_camera_body, {});
+    ASSERT_TRUE(r.ok) << r.message;
+    for (int child : {1, 2}) {
+        const Joint* j = joint_of(r.model, child);
+        ASSERT_NE(j, nullptr);
+        EXPECT_EQ(j->parent, 0) << "drawer " << child;
+        EXPECT_EQ(j->type, JointType::Prismatic) << "drawer " << child;
+        EXPECT_LT(test::axis_angle_deg(j->axis, rail), 2.0);
+    }
+}
+
+// The same drawers moving at the same time for a third of the sequence, with tracks that
+// start late or end early: each drawer also moves prismatically along the same rail relative
+// to the other (the motions are parallel), and the pair seen in more frames has the larger
+// total evidence. Compared per observation, with the tie going to the static body, both
+// drawers still hang from body 0.
+TEST(KinematicStructure, OverlappingParallelDrawersHangFromTheStaticBody) {
+    const int frames = 60;
+    std::mt19937 rng(7);
+    const Eigen::Vector3d rail = Eigen::Vector3d(0.1, -0.2, -1.0).normalized();
+    std::vector<std::vector<Eigen::Vector3d>> parts{
+        test::patch({-0.8, -0.6, 2.4}, {1.6, 0, 0}, {0, 1.2, 0.1}, 40, rng),   // static
+        test::patch({-0.3, 0.0, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng),  // upper drawer
+        test::patch({-0.3, 0.3, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng)}; // lower drawer
+    FeatureTracks tracks;
+    std::vector<int> labels;
+    for (size_t b = 0; b < parts.size(); ++b)
+        for (size_t i = 0; i < parts[b].size(); ++i) {
+            tracks.add_feature();
+            labels.push_back(static_cast<int>(b));
+        }
+    const auto ramp = [](double s, double from, double to) {
+        return std::clamp((s - from) / (to - from), 0.0, 1.0);
+    };
+    for (int t = 0; t < frames; ++t) {
+        tracks.add_frame();
+        const double s = static_cast<double>(t) / (frames - 1);
+        const std::vector<Pose, Eigen::aligned_allocator<Pose>> M{
+            Pose::Identity(), test::translation_along(rail, 0.25 * ramp(s, 0.0, 0.6)),
+            test::translation_along(rail, 0.22 * ramp(s, 0.3, 1.0))};
+        int f = 0;
+        for (size_t b = 0; b < parts.size(); ++b)
+            for (size_t i = 0; i < parts[b].size(); ++i, ++f) {
+                // A third of each drawer's tracks ends at 40 % of the sequence, a third starts
+                // at 60 %.
+                if (b > 0 && ((i % 3 == 1 && s > 0.4) || (i % 3 == 2 && s < 0.6))) continue;
+                TrackObservation& o = tracks.at(f, t);
+                o.seen = o.has_point = true;
+                o.point = test::kinect_measure(M[b] * parts[b][i], rng).cast<float>();
             }
     }
     const auto poses = motion::estimate_body_poses(tracks, labels, 3, {});

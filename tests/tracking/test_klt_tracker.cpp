@@ -114,6 +114,64 @@ TEST(KltTracker, ForwardBackwardCheckDropsFeaturesOnAChangedImage) {
     EXPECT_GT(tracker.stats().lost_forward_backward, started * 8 / 10);
 }
 
+namespace {
+
+int features_inside(const tracking::KltTracker& tracker, const cv::Rect& r) {
+    int n = 0;
+    for (int f : tracker.active_features()) {
+        const Eigen::Vector2f p = tracker.last_pixel(f);
+        n += r.contains(cv::Point(static_cast<int>(p.x()), static_cast<int>(p.y()))) ? 1 : 0;
+    }
+    return n;
+}
+
+}  // namespace
+
+// A strong texture beside a weak one (a tenth of the contrast, like a shaded lid next to a lit
+// table): with one global threshold the weak half gets (almost) no corners; per grid cell it
+// gets about its share of the budget.
+TEST(KltTracker, GridGivesWeaklyTexturedRegionsTheirShare) {
+    PinholeCamera cam;
+    cv::Mat img = random_texture(cam.width, cam.height, 3);
+    const cv::Rect weak(0, 0, cam.width / 2, cam.height);
+    cv::Mat half = img(weak);
+    half.convertTo(half, -1, 0.1, 115.0);
+    tracking::KltConfig global;
+    global.detection_grid = 1;
+    tracking::KltTracker one(cam, global);
+    one.add_frame(make_frame(0, img));
+    tracking::KltConfig grid;  // the default grid
+    tracking::KltTracker per_cell(cam, grid);
+    per_cell.add_frame(make_frame(0, img));
+    EXPECT_LT(features_inside(one, weak), grid.max_features / 10);
+    EXPECT_GT(features_inside(per_cell, weak), grid.max_features * 4 / 10);
+}
+
+// A textured square appears on a flat grey region while the rest of the image stays tracked:
+// the periodic top-up of the cells it covers puts features on it within redetect_interval
+// frames, although the global budget was never short. A flat region with sensor-like noise
+// only gets no corners (the quality floor).
+TEST(KltTracker, SurfaceComingIntoViewGetsFeatures) {
+    PinholeCamera cam;
+    cv::Mat base = random_texture(cam.width, cam.height, 4);
+    const cv::Rect flat(cam.width / 2, cam.height / 4, cam.width / 3, cam.height / 2);
+    base(flat).setTo(cv::Scalar::all(90));
+    cv::Mat noise(flat.size(), CV_8UC3);
+    cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(1.5));
+    cv::add(base(flat), noise, base(flat));
+    tracking::KltConfig cfg;
+    tracking::KltTracker tracker(cam, cfg);
+    for (int t = 0; t < 3; ++t) tracker.add_frame(make_frame(t, base.clone()));
+    const cv::Rect inner(flat.x + 15, flat.y + 15, flat.width - 30, flat.height - 30);
+    EXPECT_EQ(features_inside(tracker, inner), 0);
+    cv::Mat with_square = base.clone();
+    const cv::Rect square(flat.x + 20, flat.y + 20, flat.width - 40, flat.height - 40);
+    random_texture(square.width, square.height, 5).copyTo(with_square(square));
+    for (int t = 3; t < 3 + cfg.redetect_interval + 1; ++t)
+        tracker.add_frame(make_frame(t, with_square.clone()));
+    EXPECT_GT(features_inside(tracker, square), 20);
+}
+
 TEST(KltTracker, RejectsInvalidConfig) {
     tracking::KltConfig cfg;
     cfg.max_forward_backward_error = 0.0;

@@ -20,6 +20,10 @@ struct KinematicsConfig {
     /// A pair joins the tree only if it is connected (not disconnected) with at least this
     /// probability; bodies left over hang from body 0 by a disconnected joint.
     double min_connected_probability = 0.5;
+    /// A child hangs from the static body when that joint's evidence per observation (log Bayes
+    /// factor over "disconnected") is at least this share of the best parent's: the data of
+    /// parallel drawers cannot tell a drawer-in-drawer chain from two drawers in the cabinet.
+    double root_preference = 0.9;
 
     bool is_valid(std::string* why = nullptr) const;
 };

@@ -16,10 +16,25 @@ struct KltConfig {
     double quality_level = 0.01;   ///< Shi-Tomasi: minimum eigenvalue relative to the best corner
     double min_distance = 8.0;     ///< [px] between features, so they spread over the bodies
     int block_size = 5;            ///< [px] corner response window
-    /// Corners are detected per cell of a grid x grid partition, each with its own quality
-    /// threshold and share of the features: a strongly textured table must not leave a weakly
-    /// textured lid without features.
-    int detection_grid = 1;
+    /// Corners are detected per cell of a grid x grid partition, each cell topped up to its
+    /// share of max_features with its own quality threshold: a strongly textured table must not
+    /// leave a weakly textured lid without features, and features lost where a surface comes
+    /// into view are replaced there.
+    int detection_grid = 6;
+    /// With a grid: no corner weaker than this share of the image's best corner, whatever its
+    /// cell (a cell of blank wall would otherwise yield noise corners).
+    double min_quality_level = 0.002;
+    /// With a grid: cells where more than motion_cell_fraction of the pixels changed by more
+    /// than motion_threshold grey levels since the last frame get motion_boost times their
+    /// share of max_features (1 = off), so moving bodies carry more features than the
+    /// background; the total may then exceed max_features.
+    double motion_boost = 1.0;
+    double motion_threshold = 25.0;      ///< [grey levels]
+    double motion_cell_fraction = 0.02;
+    /// CLAHE on the grey image before detection and tracking (0 = off): contrast clip limit
+    /// and tiles per image side.
+    double clahe_clip_limit = 0.0;
+    int clahe_tiles = 8;
     int window_size = 21;          ///< [px] Lucas-Kanade window
     int pyramid_levels = 3;        ///< covers motions of up to ~ window * 2^levels / 2 pixels
     /// [px] a feature whose backward track misses its start by more than this is dropped: the
@@ -29,7 +44,7 @@ struct KltConfig {
     double redetect_fraction = 0.9;
     /// ... and in any case every this many frames [frames] (0 = never), so that surfaces that come into
     /// view (a lid opening, a drawer pulled out) get features while the rest are still tracked.
-    int redetect_interval = 0;
+    int redetect_interval = 3;
     bool redetect = true;          ///< off when another detector supplies features (SIFT mode)
     int border = 8;                ///< [px] features within this margin of the edge are dropped
     LiftConfig lift;
