@@ -94,18 +94,49 @@ AxisLine refine_coaxial_circles(const std::vector<std::vector<Eigen::Vector3d>>&
 
 Eigen::Vector3d screw_axis_point(const std::vector<Eigen::Matrix3d>& R,
                                  const std::vector<Eigen::Vector3d>& t,
-                                 const Eigen::Vector3d& direction, const Eigen::Vector3d& near) {
-    // Rows (I - R_t) p = t_t, plus a . p = a . near to fix the point along the axis.
-    const Eigen::Index n = static_cast<Eigen::Index>(R.size());
-    Eigen::MatrixXd A(3 * n + 1, 3);
-    Eigen::VectorXd b(3 * n + 1);
-    for (Eigen::Index k = 0; k < n; ++k) {
-        A.block<3, 3>(3 * k, 0) = Eigen::Matrix3d::Identity() - R[static_cast<size_t>(k)];
-        b.segment<3>(3 * k) = t[static_cast<size_t>(k)];
+                                 const Eigen::Vector3d& direction, const Eigen::Vector3d& near,
+                                 double gate) {
+    // Rows (I - R_t) p = t_t, plus a . p = a . near to fix the point along the axis. A frame
+    // whose pose estimate failed (a door seen edge-on, a RANSAC fit on the wrong features)
+    // moves the axis point by its whole error; such frames are dropped in rounds: residual
+    // |(I - R_t) p - t_t| (how far the axis point moves under M_t) beyond `gate` and beyond
+    // three times the median residual.
+    const size_t n = R.size();
+    std::vector<bool> use(n, true);
+    Eigen::Vector3d p = near;
+    for (int round = 0; round < 4; ++round) {
+        Eigen::Index rows = 0;
+        for (bool u : use) rows += u ? 3 : 0;
+        Eigen::MatrixXd A(rows + 1, 3);
+        Eigen::VectorXd b(rows + 1);
+        Eigen::Index r = 0;
+        for (size_t k = 0; k < n; ++k) {
+            if (!use[k]) continue;
+            A.block<3, 3>(r, 0) = Eigen::Matrix3d::Identity() - R[k];
+            b.segment<3>(r) = t[k];
+            r += 3;
+        }
+        A.row(rows) = direction.transpose();
+        b(rows) = direction.dot(near);
+        p = A.colPivHouseholderQr().solve(b);
+        if (!(gate > 0.0)) break;
+        std::vector<double> residual(n);
+        for (size_t k = 0; k < n; ++k)
+            residual[k] = ((Eigen::Matrix3d::Identity() - R[k]) * p - t[k]).norm();
+        std::vector<double> sorted = residual;
+        std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(n / 2), sorted.end());
+        const double limit = std::max(gate, 3.0 * sorted[n / 2]);
+        bool changed = false;
+        size_t kept = 0;
+        for (size_t k = 0; k < n; ++k) {
+            const bool u = residual[k] <= limit;
+            changed = changed || u != use[k];
+            use[k] = u;
+            kept += u ? 1 : 0;
+        }
+        if (!changed || kept < 2) break;
     }
-    A.row(3 * n) = direction.transpose();
-    b(3 * n) = direction.dot(near);
-    return A.colPivHouseholderQr().solve(b);
+    return p;
 }
 
 }  // namespace articulate::kinematics::detail

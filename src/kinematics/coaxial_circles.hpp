@@ -20,10 +20,12 @@ AxisLine refine_coaxial_circles(const std::vector<std::vector<Eigen::Vector3d>>&
                                 bool fix_direction);
 
 /// The axis of a rotation-dominated motion from relative poses M_t = (R_t, t_t) about one line:
-/// t_t = (I - R_t) p for every point p on the axis; least squares over all frames, p taken as
-/// the axis point nearest `near`.
+/// t_t = (I - R_t) p for every point p on the axis; least squares over the frames, p taken as
+/// the axis point nearest `near`. With gate > 0 [m], frames whose residual exceeds both gate and
+/// three times the median residual are dropped in rounds (failed pose estimates).
 Eigen::Vector3d screw_axis_point(const std::vector<Eigen::Matrix3d>& R,
                                  const std::vector<Eigen::Vector3d>& t,
-                                 const Eigen::Vector3d& direction, const Eigen::Vector3d& near);
+                                 const Eigen::Vector3d& direction, const Eigen::Vector3d& near,
+                                 double gate = 0.0);
 
 }  // namespace articulate::kinematics::detail

@@ -283,7 +283,20 @@ Eigen::Vector3d axis_from_rotations(const RelativeMotions& m) {
         S += w * w.transpose();
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
-    return eig.eigenvectors().col(2).normalized();
+    Eigen::Vector3d a = eig.eigenvectors().col(2).normalized();
+    // Again without the turns of more than 0.05 rad whose rotation axis is more than 10 deg
+    // off: failed pose estimates, which the squared rotation vectors weigh heavily.
+    S.setZero();
+    for (const Eigen::Matrix3d& R : m.R) {
+        const Eigen::Vector3d w = so3_log(R);
+        const double angle = w.norm();
+        if (angle > 0.05 && std::abs(w.dot(a)) < std::cos(10.0 * std::numbers::pi / 180.0) * angle)
+            continue;
+        S += w * w.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> again(S);
+    const Eigen::Vector3d b = again.eigenvectors().col(2).normalized();
+    return b.dot(a) < 0 ? Eigen::Vector3d(-b) : b;
 }
 
 /// Katz 2013 Sec. IV-D: a circle per trajectory; the axis direction is the consensus of the
@@ -366,13 +379,17 @@ Hypothesis revolute_hypothesis(const Data& d, const JointFitConfig& config, cons
     if (use_poses) {
         const Eigen::Vector3d dir = axis_from_rotations(motions);
         axis =
-            detail::AxisLine{dir, detail::screw_axis_point(motions.R, motions.t, dir, d.centroid)};
+            detail::AxisLine{dir, detail::screw_axis_point(motions.R, motions.t, dir, d.centroid,
+                                                           config.inlier_threshold)};
     } else {
         axis = axis_from_circles(d, config);
     }
     if (!axis) return h;
     const Eigen::Vector3d a = axis->direction, p = axis->point;
     const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - a * a.transpose();
+    // The hinge prior of the circle fits holds for the screw axis too: an axis farther than
+    // max_radius from the child is a translation bent by pose noise, not a hinge.
+    if (use_poses && (P * (d.centroid - p)).norm() > config.max_radius) return h;
 
     // Every trajectory against the common axis: a circle of its own radius and height.
     h.log_lik = 0.0;

@@ -203,6 +203,32 @@ TEST(JointFit, PosesGiveAxisAndValues) {
     expect_values(r.values, angles, 1e-9);
 }
 
+// A door's relative poses with Kinect-noisy features, where the pose estimates of three
+// frames failed (a door seen edge-on: 15 deg short and 8 cm off). The screw axis drops those
+// frames; the plain least-squares axis point would move by centimetres.
+TEST(JointFit, FailedPoseFramesDoNotMoveTheAxis) {
+    const Eigen::Vector3d a(0.0, 1.0, 0.0), p(-0.3, 0.0, 2.0);
+    std::mt19937 rng(3);
+    const auto features = test::patch({-0.28, -0.4, 2.0}, {0.6, 0, 0}, {0, 0.8, 0}, 30, rng);
+    const auto angles = test::linspace(0.0, 60.0 * kDeg, 40);
+    Motion m;
+    RigidTrajectory poses;
+    for (size_t k = 0; k < angles.size(); ++k) {
+        m.push_back(test::rotation_about(a, p, angles[k]));
+        Pose T = m.back();
+        if (k == 25 || k == 28 || k == 31) {  // failed estimates
+            T = test::rotation_about(a, p, angles[k] - 15.0 * kDeg);
+            T.translation() += Eigen::Vector3d(0.08, 0.0, -0.03);
+        }
+        poses.push_back(T);
+    }
+    const JointFitResult r =
+        fit_joint(test::kinect_measure(test::apply_motion(features, m), rng), poses, JointFitConfig{});
+    ASSERT_EQ(r.type, JointType::Revolute);
+    EXPECT_LT(test::axis_angle_deg(r.axis, a), 1.0);
+    EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 0.005);
+}
+
 TEST(JointFit, FreeMotionIsDisconnected) {
     std::mt19937 rng(12);
     std::normal_distribution<double> n(0.0, 1.0);
