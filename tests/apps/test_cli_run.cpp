@@ -93,15 +93,15 @@ TEST(CliRun, DoorIsOneRevoluteJointWithinBounds) {
                 m.bodies.size(), est->child, m.body(est->child)->num_features, angle, position,
                 r.out.c_str());
     EXPECT_LT(angle, 2.0);
-    // The axis lies along the hinge, not across the door (0.8 m wide). The 1 cm target is not
-    // met yet: see DISABLED_DoorAxisPositionWithinOneCentimetre.
+    // The axis lies along the hinge, not across the door (0.8 m wide); the 1 cm target is
+    // DoorAxisPositionWithinOneCentimetre.
     EXPECT_LT(position, 0.2);
     EXPECT_GE(m.bodies.size(), 2u);
 }
 
-// The target for revolute axes on simulated scenes; currently the door splits into
-// several clusters and the largest one's axis lies about 14 cm from the hinge.
-TEST(CliRun, DISABLED_DoorAxisPositionWithinOneCentimetre) {
+// The target for revolute axes on simulated scenes: the hinge within 1 cm (at the door's
+// centroid), from the door's largest cluster.
+TEST(CliRun, DoorAxisPositionWithinOneCentimetre) {
     Scene& door = simulated("door");
     TempDir out;
     const auto r = run_cli({"run", door.seq.string(), "--out", (out / "res").string(),
@@ -113,7 +113,17 @@ TEST(CliRun, DISABLED_DoorAxisPositionWithinOneCentimetre) {
     ASSERT_NE(est, nullptr);
     const Eigen::Vector3d centroid = door.truth.body(gt.child)->trajectory.T_camera_body[0].translation();
     EXPECT_LT(line_distance_at(gt, *est, centroid), 0.01);
-    EXPECT_EQ(m.bodies.size(), 2u);
+}
+
+// Not met yet: the door, seen edge-on half-way, loses its early features and its later ones
+// form further clusters (4 bodies instead of 2).
+TEST(CliRun, DISABLED_DoorIsOneBody) {
+    Scene& door = simulated("door");
+    TempDir out;
+    const auto r = run_cli({"run", door.seq.string(), "--out", (out / "res").string(),
+                            "--overlay-every", "0"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(io::read_model_json(out / "res" / "model.json").bodies.size(), 2u);
 }
 
 TEST(CliRun, DrawersArePrismaticAlongTheTrueAxis) {
@@ -132,6 +142,7 @@ TEST(CliRun, DrawersArePrismaticAlongTheTrueAxis) {
         std::printf("drawers: joint %d-%d prismatic, axis angle error %.3f deg\n", j.parent,
                     j.child, angle);
         EXPECT_LT(angle, 2.0);
+        EXPECT_EQ(j.parent, 0) << "both drawers hang from the cabinet";
     }
     std::printf("drawers: %zu bodies (truth %zu)\n", m.bodies.size(), drawers.truth.bodies.size());
     EXPECT_EQ(m.bodies.size(), drawers.truth.bodies.size()) << r.out;
