@@ -71,6 +71,7 @@ struct KltTracker::Impl {
     std::vector<int> active;  ///< ids tracked into the last frame
     cv::Mat prev_grey, cur_grey, cur_bgr, cur_depth;
     cv::Ptr<cv::CLAHE> clahe;
+    size_t alive_after_detection = 0;  ///< features tracked right after the last detection
     int frame = -1;
 
     bool inside(const cv::Point2f& p) const {
@@ -147,8 +148,34 @@ struct KltTracker::Impl {
     }
 
     void redetect() {
+        // Katz 2013: lost features are replaced. Here: once a (1 - redetect_fraction) share of
+        // the features alive after the last detection is lost, and every redetect_interval
+        // frames. (Cells that cannot fill up, blank wall, must not trigger it every frame.)
+        const bool periodic = config.redetect_interval > 0 && frame % config.redetect_interval == 0;
+        const bool lost_enough = static_cast<double>(active.size()) <
+                                 config.redetect_fraction * static_cast<double>(alive_after_detection);
+        if (frame > 0 && !periodic && !lost_enough) return;
         const int g = config.detection_grid;
-        const int quota = std::max(1, (config.max_features + g * g - 1) / (g * g));
+        // Where corners may go: inside the border and, with depth, where it was measured.
+        cv::Mat mask(cur_grey.size(), CV_8UC1, cv::Scalar(0));
+        const int b = config.border;
+        if (mask.cols > 2 * b && mask.rows > 2 * b)
+            mask(cv::Rect(b, b, mask.cols - 2 * b, mask.rows - 2 * b)).setTo(255);
+        // A feature without depth gives the RGB-D pipeline nothing: no corners where the
+        // sensor measured none (beyond range, black or shiny surfaces, shadows).
+        if (config.require_depth && !cur_depth.empty()) {
+            cv::Mat measured = (cur_depth > 0.0f) & (cur_depth < static_cast<float>(config.lift.max_depth));
+            mask &= measured;
+        }
+        // Each cell's share of max_features is proportional to its usable area, so the budget
+        // of the cells that cannot take corners goes to the others.
+        std::vector<double> quota(static_cast<size_t>(g * g), 0.0);
+        const double usable = static_cast<double>(cv::countNonZero(mask));
+        if (usable <= 0.0) return;
+        for (int gy = 0; gy < g; ++gy)
+            for (int gx = 0; gx < g; ++gx)
+                quota[static_cast<size_t>(gy * g + gx)] =
+                    config.max_features * cv::countNonZero(mask(cell_rect(gx, gy))) / usable;
         const auto cell_of = [&](const Eigen::Vector2f& px) {
             const int gx = std::clamp(static_cast<int>(px.x()) * g / cur_grey.cols, 0, g - 1);
             const int gy = std::clamp(static_cast<int>(px.y()) * g / cur_grey.rows, 0, g - 1);
@@ -173,15 +200,6 @@ struct KltTracker::Impl {
         std::vector<int> alive(static_cast<size_t>(g * g), 0);
         for (int id : active)
             ++alive[static_cast<size_t>(cell_of(tracks[static_cast<size_t>(id)].observations.back().pixel))];
-        const bool periodic = config.redetect_interval > 0 && frame % config.redetect_interval == 0;
-        if (static_cast<double>(active.size()) >=
-                config.redetect_fraction * static_cast<double>(config.max_features) &&
-            frame > 0 && !periodic)
-            return;
-        cv::Mat mask(cur_grey.size(), CV_8UC1, cv::Scalar(0));
-        const int b = config.border;
-        if (mask.cols > 2 * b && mask.rows > 2 * b)
-            mask(cv::Rect(b, b, mask.cols - 2 * b, mask.rows - 2 * b)).setTo(255);
         const int radius = std::max(1, static_cast<int>(std::lround(config.min_distance)));
         for (int id : active) {
             const Eigen::Vector2f& px = tracks[static_cast<size_t>(id)].observations.back().pixel;
@@ -203,7 +221,7 @@ struct KltTracker::Impl {
             for (int gx = 0; gx < g; ++gx) {
                 const size_t c = static_cast<size_t>(gy * g + gx);
                 const int wanted =
-                    static_cast<int>(std::lround(quota * share[c])) - alive[c];
+                    static_cast<int>(std::lround(quota[c] * share[c])) - alive[c];
                 if (wanted <= 0) continue;
                 const cv::Rect cell = cell_rect(gx, gy);
                 if (cv::countNonZero(mask(cell)) == 0) continue;
@@ -222,12 +240,14 @@ struct KltTracker::Impl {
                     corners.emplace_back(c.x + static_cast<float>(cell.x),
                                          c.y + static_cast<float>(cell.y));
             }
+        alive_after_detection = active.size();
         if (corners.empty()) return;
         cv::cornerSubPix(cur_grey, corners, cv::Size(3, 3), cv::Size(-1, -1),
                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03));
         ++stats.redetections;
         for (const auto& c : corners)
             if (inside(c)) start(Eigen::Vector2f(c.x, c.y));
+        alive_after_detection = active.size();
     }
 };
 

@@ -63,7 +63,9 @@ TEST(KltTracker, FeaturesOnMissingDepthAreSeenButHaveNoPoint) {
     const cv::Mat tex = random_texture(cam.width, cam.height, 5);
     cv::Mat depth(cam.height, cam.width, CV_32FC1, cv::Scalar(2.0f));
     depth.colRange(0, 300).setTo(0.0f);
-    tracking::KltTracker tracker(cam, tracking::KltConfig{});
+    tracking::KltConfig cfg;
+    cfg.require_depth = false;  // corners on the left half too, to follow them without depth
+    tracking::KltTracker tracker(cam, cfg);
     for (int t = 0; t < 3; ++t) tracker.add_frame(make_frame(t, tex, depth));
     const FeatureTracks tracks = tracker.tracks();
     int left = 0, right = 0;
@@ -82,6 +84,12 @@ TEST(KltTracker, FeaturesOnMissingDepthAreSeenButHaveNoPoint) {
     EXPECT_GT(left, 50);
     EXPECT_GT(right, 50);
     EXPECT_GT(tracker.stats().observations_without_depth, 150);
+    // By default no corner starts where the depth image has no measurement.
+    tracking::KltTracker default_tracker(cam, tracking::KltConfig{});
+    default_tracker.add_frame(make_frame(0, tex, depth));
+    for (int f : default_tracker.active_features())
+        EXPECT_GE(default_tracker.last_pixel(f).x(), 299.0f);
+    EXPECT_GT(default_tracker.active_features().size(), 100u);
 }
 
 TEST(KltTracker, ReDetectsWhenFeaturesLeaveTheImage) {

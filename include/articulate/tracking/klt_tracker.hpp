@@ -40,11 +40,15 @@ struct KltConfig {
     /// [px] a feature whose backward track misses its start by more than this is dropped: the
     /// window slid onto another surface (occlusion, depth edge) or the track diverged.
     double max_forward_backward_error = 1.0;
-    /// Re-detect new corners when fewer than this share of max_features are alive.
+    /// Re-detect new corners when fewer than this share of the features alive after the last
+    /// detection are still tracked.
     double redetect_fraction = 0.9;
     /// ... and in any case every this many frames [frames] (0 = never), so that surfaces that come into
     /// view (a lid opening, a drawer pulled out) get features while the rest are still tracked.
     int redetect_interval = 3;
+    /// No corners where the depth image has no measurement (when depth is given): such a
+    /// feature has no 3-D point for the RGB-D pipeline.
+    bool require_depth = true;
     bool redetect = true;          ///< off when another detector supplies features (SIFT mode)
     int border = 8;                ///< [px] features within this margin of the edge are dropped
     LiftConfig lift;
