@@ -20,6 +20,60 @@ int reference_frame(const FeatureTracks& tracks, const std::vector<int>& feature
     return -1;
 }
 
+/// Poses of the frames after `first` (all frames when first < 0) by RANSAC rigid fits of the
+/// model points onto the observed points; with `grow`, features without a model point get one
+/// from the first frame whose pose is known.
+void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
+                const BodyPosesConfig& config, int first, bool grow,
+                std::vector<std::optional<Eigen::Vector3d>>& model, RigidTrajectory& traj) {
+    RigidFitConfig fit = config.fit;
+    std::vector<Eigen::Vector3d> src, dst;
+    for (int t = first + 1; t < tracks.num_frames(); ++t) {
+        src.clear();
+        dst.clear();
+        for (size_t k = 0; k < features.size(); ++k)
+            if (model[k] && tracks.at(features[k], t).has_point) {
+                src.push_back(*model[k]);
+                dst.push_back(point_of(tracks, features[k], t));
+            }
+        if (static_cast<int>(src.size()) < config.min_points) continue;
+        fit.seed = config.fit.seed + static_cast<uint64_t>(t);
+        const RigidFitResult r = fit_rigid(src, dst, fit);
+        if (!r.ok) continue;
+        traj.T_camera_body[static_cast<size_t>(t)] = r.T_dst_src;
+        traj.valid[static_cast<size_t>(t)] = true;
+        if (!grow) continue;
+        const Pose T_body_camera = r.T_dst_src.inverse();
+        for (size_t k = 0; k < features.size(); ++k)
+            if (!model[k] && tracks.at(features[k], t).has_point)
+                model[k] = T_body_camera * point_of(tracks, features[k], t);
+    }
+}
+
+/// Each model point as the mean of its observations in the body frame that lie within
+/// `threshold` of the current point (a point with none keeps its value).
+void refine_model(const FeatureTracks& tracks, const std::vector<int>& features,
+                  const RigidTrajectory& traj, double threshold,
+                  std::vector<std::optional<Eigen::Vector3d>>& model) {
+    std::vector<Pose, Eigen::aligned_allocator<Pose>> T_body_camera(traj.T_camera_body.size());
+    for (size_t t = 0; t < T_body_camera.size(); ++t)
+        if (traj.valid[t]) T_body_camera[t] = traj.T_camera_body[t].inverse();
+    for (size_t k = 0; k < features.size(); ++k) {
+        if (!model[k]) continue;
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        int n = 0;
+        for (int t = 0; t < tracks.num_frames(); ++t) {
+            if (!traj.valid[static_cast<size_t>(t)] || !tracks.at(features[k], t).has_point)
+                continue;
+            const Eigen::Vector3d x = T_body_camera[static_cast<size_t>(t)] * point_of(tracks, features[k], t);
+            if ((x - *model[k]).norm() > threshold) continue;
+            sum += x;
+            ++n;
+        }
+        if (n > 0) model[k] = sum / n;
+    }
+}
+
 /// One body: model points at the reference frame, then a RANSAC rigid fit per frame.
 RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& features,
                            const BodyPosesConfig& config, int body,
@@ -56,27 +110,30 @@ RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& 
     traj.T_camera_body[static_cast<size_t>(ref)] = T_ref;
     traj.valid[static_cast<size_t>(ref)] = true;
 
-    RigidFitConfig fit = config.fit;
-    std::vector<Eigen::Vector3d> src, dst;
-    for (int t = ref + 1; t < frames; ++t) {
-        src.clear();
-        dst.clear();
-        for (size_t k = 0; k < features.size(); ++k)
-            if (model[k] && tracks.at(features[k], t).has_point) {
-                src.push_back(*model[k]);
-                dst.push_back(point_of(tracks, features[k], t));
-            }
-        if (static_cast<int>(src.size()) < config.min_points) continue;
-        fit.seed = config.fit.seed + static_cast<uint64_t>(t);
-        const RigidFitResult r = fit_rigid(src, dst, fit);
-        if (!r.ok) continue;
-        traj.T_camera_body[static_cast<size_t>(t)] = r.T_dst_src;
-        traj.valid[static_cast<size_t>(t)] = true;
-        // Tracks that start late join the model where the body's pose is known.
-        const Pose T_body_camera = r.T_dst_src.inverse();
-        for (size_t k = 0; k < features.size(); ++k)
-            if (!model[k] && tracks.at(features[k], t).has_point)
-                model[k] = T_body_camera * point_of(tracks, features[k], t);
+    // Forward pass (Katz 2013 Sec. IV-C): each frame's pose from the model points known so far;
+    // tracks that start late join the model where the body's pose is known.
+    fit_frames(tracks, features, config, ref, true, model, traj);
+    // The model points of late tracks come from one noisy observation and one pose, and every
+    // later pose leans on them; once a door is seen edge-on, only such points remain. Each
+    // round re-estimates every model point as the mean of its observations mapped into the body
+    // frame (those within the fit's inlier threshold of the current point), then every pose
+    // from those points, and puts the body frame back where the reference frame defines it.
+    for (int round = 0; round < config.refine_rounds; ++round) {
+        refine_model(tracks, features, traj, config.fit.inlier_threshold, model);
+        RigidTrajectory refit;
+        for (int t = 0; t < frames; ++t) refit.push_back(Pose::Identity(), false);
+        fit_frames(tracks, features, config, -1, false, model, refit);
+        if (!refit.valid[static_cast<size_t>(ref)]) break;
+        const Pose D = refit.T_camera_body[static_cast<size_t>(ref)].inverse() * T_ref;
+        for (int t = 0; t < frames; ++t)
+            if (refit.valid[static_cast<size_t>(t)])
+                refit.T_camera_body[static_cast<size_t>(t)] =
+                    refit.T_camera_body[static_cast<size_t>(t)] * D;
+        const Pose D_inv = D.inverse();
+        for (auto& m : model)
+            if (m) m = D_inv * *m;
+        refit.T_camera_body[static_cast<size_t>(ref)] = T_ref;
+        traj = std::move(refit);
     }
     return traj;
 }
@@ -85,6 +142,10 @@ RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& 
 
 bool BodyPosesConfig::is_valid(std::string* why) const {
     if (!fit.is_valid(why)) return false;
+    if (refine_rounds < 0) {
+        if (why) *why = "refine_rounds must be >= 0";
+        return false;
+    }
     if (min_points < 3) {
         if (why) *why = "min_points must be at least 3";
         return false;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "articulate/motion/body_poses.hpp"
@@ -70,6 +71,59 @@ TEST(BodyPoses, RecoversExactMotion) {
                   1e-6);
     }
     EXPECT_TRUE(r.warnings.empty());
+}
+
+// A relay of tracks, as on a door turning edge-on: group A is seen in frames 0-19, B in 10-39,
+// C in 30-59, each point with 3 mm Gaussian noise per coordinate. In the single forward pass,
+// B's model points come from one noisy frame and C's from poses that lean on them; refining
+// the model points from all their observations and the poses from those keeps the late poses
+// closer to the truth.
+TEST(BodyPoses, RefinementReducesDriftOverTrackRelays) {
+    const int frames = 60, per_group = 8;
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(-0.15, 0.15);
+    std::normal_distribution<double> noise(0.0, 0.003);
+    FeatureTracks tracks;
+    std::vector<int> labels;
+    std::vector<Eigen::Vector3d> p0;
+    for (int i = 0; i < 3 * per_group; ++i) {
+        tracks.add_feature();
+        labels.push_back(0);
+        p0.emplace_back(u(rng), u(rng), 1.8 + u(rng));
+    }
+    std::vector<Pose, Eigen::aligned_allocator<Pose>> motion;
+    for (int t = 0; t < frames; ++t) {
+        tracks.add_frame();
+        Pose M = Pose::Identity();
+        M.linear() = Eigen::AngleAxisd(0.015 * t, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        M.translation() = Eigen::Vector3d(0.002 * t, 0.0, 0.001 * t);
+        motion.push_back(M);
+        for (int i = 0; i < 3 * per_group; ++i) {
+            const int group = i / per_group;
+            if (t < 20 * group || t > 20 * group + 19 + (group < 2 ? 10 : 0)) continue;
+            TrackObservation& o = tracks.at(i, t);
+            o.seen = o.has_point = true;
+            const Eigen::Vector3d e(noise(rng), noise(rng), noise(rng));
+            o.point = (M * p0[static_cast<size_t>(i)] + e).cast<float>();
+        }
+    }
+    const auto late_error = [&](int rounds) {
+        BodyPosesConfig cfg;
+        cfg.refine_rounds = rounds;
+        const BodyPosesResult r = estimate_body_poses(tracks, labels, 1, cfg);
+        const RigidTrajectory& T = r.T_camera_body.at(0);
+        double sum = 0.0;
+        for (int t = 40; t < frames; ++t) {
+            EXPECT_TRUE(T.valid[static_cast<size_t>(t)]);
+            const Pose M = T.T_camera_body[static_cast<size_t>(t)] * T.T_camera_body[0].inverse();
+            sum += translation_distance(M, motion[static_cast<size_t>(t)]);
+        }
+        return sum / 20.0;
+    };
+    const double single = late_error(0), refined = late_error(2);
+    std::printf("late pose error: single pass %.2f mm, refined %.2f mm\n", 1e3 * single,
+                1e3 * refined);
+    EXPECT_LT(refined, single);
 }
 
 TEST(BodyPoses, OutlierFeatureDoesNotBendThePose) {

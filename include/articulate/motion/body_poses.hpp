@@ -14,6 +14,10 @@ namespace articulate::motion {
 struct BodyPosesConfig {
     RigidFitConfig fit;
     int min_points = 3;  ///< features with a 3-D point needed to estimate a pose in a frame
+    /// Rounds of re-estimating the model points from all their observations and every pose
+    /// from those (0 = the single forward pass of Katz 2013). Each round costs one more pass
+    /// of rigid fits; it helps where tracks hand over to later ones (a door turning edge-on).
+    int refine_rounds = 0;
 
     bool is_valid(std::string* why = nullptr) const;
 };
