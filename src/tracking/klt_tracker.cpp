@@ -236,9 +236,9 @@ struct KltTracker::Impl {
                 std::vector<cv::Point2f> found;
                 cv::goodFeaturesToTrack(cur_grey(cell), found, wanted, quality,
                                         config.min_distance, mask(cell), config.block_size);
-                for (const auto& c : found)
-                    corners.emplace_back(c.x + static_cast<float>(cell.x),
-                                         c.y + static_cast<float>(cell.y));
+                for (const auto& corner : found)
+                    corners.emplace_back(corner.x + static_cast<float>(cell.x),
+                                         corner.y + static_cast<float>(cell.y));
             }
         alive_after_detection = active.size();
         if (corners.empty()) return;
