@@ -107,8 +107,8 @@ bool make_proposal(const TopView& view, const PinholeCamera& camera, const PushP
 
 Eigen::Vector2d to_eigen(const cv::Point& p) { return {p.x, p.y}; }
 
-/// A push across the region's major axis near one end, from the side facing the camera
-/// (smaller top-view row): returns false for an empty region.
+/// A push across the region's major axis near one end, from the side away from the camera
+/// (larger top-view row): returns false for an empty region.
 bool across_major_axis(const cv::Mat& mask, const std::vector<cv::Point>& contour,
                        Eigen::Vector2d* point, Eigen::Vector2d* dir) {
     const cv::Moments mo = cv::moments(mask, true);
@@ -119,7 +119,10 @@ bool across_major_axis(const cv::Mat& mask, const std::vector<cv::Point>& contou
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
     const Eigen::Vector2d major = es.eigenvectors().col(1);
     Eigen::Vector2d minor = es.eigenvectors().col(0);
-    if (minor.y() < 0.0) minor = -minor;  // push away from the camera (+v)
+    // Push toward the camera (-v): the finger then stands behind the object, which hides it.
+    // Pushed from the camera's side, the finger would hide the object's front, and the tracker
+    // would follow the finger instead of the object's features.
+    if (minor.y() > 0.0) minor = -minor;
     double max_along = 0.0;
     for (const cv::Point& q : contour) max_along = std::max(max_along, (to_eigen(q) - centre).dot(major));
     const cv::Point* best = nullptr;
@@ -274,7 +277,7 @@ PushProposalResult propose_pushes(const TopView& view, const PinholeCamera& came
         result.proposals.resize(static_cast<size_t>(config.max_proposals));
 
     // Fallback for groups without a concave corner (not in the paper): a push across the
-    // group's major axis near one end, from the side facing the camera. A single object moves;
+    // group's major axis near one end, from the side away from the camera. A single object moves;
     // a row of touching objects (an outline without concavity) is sheared apart at its end
     // rather than pushed as a whole. Stacked objects get a push at their own level. Scored
     // below every concave proposal.

@@ -96,6 +96,22 @@ TEST(PushProposals, NoConcaveCornerOnASingleBox) {
     EXPECT_LT(std::abs(std::max(std::abs(c.x()), std::abs(c.y())) - 0.05), 0.01) << "on the outline";
 }
 
+// The fallback pushes an elongated isolated box across its major axis toward the camera, so
+// that the finger stands behind the box instead of hiding its front from the camera.
+TEST(PushProposals, FallbackPushesAcrossTheMajorAxisTowardTheCamera) {
+    const auto s = articulate::test::render_table({{{-0.07, -0.03, 0.0}, {0.07, 0.03, 0.06}}});
+    PushProposalConfig config;
+    config.fallback_to_convex = true;
+    const PushProposalResult f = propose_pushes(s.cloud, s.camera, config);
+    ASSERT_EQ(f.proposals.size(), 1u) << f.message;
+    // The camera looks along +y of the table: toward it is -y.
+    const Eigen::Vector3d dir = s.T_table_camera.linear() * f.proposals[0].direction;
+    EXPECT_LT(dir.y(), -0.95);
+    const Eigen::Vector3d c = s.to_table(f.proposals[0].point);
+    EXPECT_NEAR(c.y(), 0.03, 0.01) << "on the far side of the box";
+    EXPECT_GT(std::abs(c.x()), 0.02) << "near one end";
+}
+
 TEST(PushProposals, RandomBaselinePushesTowardTheEnclosingCircle) {
     const auto s = articulate::test::render_table({{{-0.05, -0.05, 0.0}, {0.05, 0.05, 0.08}}});
     const PushProposalConfig config;
