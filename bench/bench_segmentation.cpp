@@ -68,6 +68,30 @@ void BM_SegmentGreedy(benchmark::State& state) {
 BENCHMARK(BM_SegmentGreedy)->Args({300, 150})->Args({1000, 150})->Args({3000, 150})
     ->Unit(benchmark::kMillisecond);
 
+// The two stages after the clustering on the same scene, each alone: the per-body RANSAC rigid
+// fits (Katz 2013 Sec. IV-C) and the joint fits of every body pair plus the tree (Sec. IV-D/E).
+void BM_BodyPoses(benchmark::State& state) {
+    const FeatureTracks tracks = make_scene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+    const auto seg = segmentation::segment_greedy(tracks, segmentation::GreedyConfig{});
+    for (auto _ : state)
+        benchmark::DoNotOptimize(motion::estimate_body_poses(tracks, seg.labels, seg.num_bodies,
+                                                             motion::BodyPosesConfig{}));
+}
+BENCHMARK(BM_BodyPoses)->Args({300, 150})->Args({1000, 150})->Args({3000, 150})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_Kinematics(benchmark::State& state) {
+    const FeatureTracks tracks = make_scene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+    const auto seg = segmentation::segment_greedy(tracks, segmentation::GreedyConfig{});
+    const auto poses = motion::estimate_body_poses(tracks, seg.labels, seg.num_bodies,
+                                                   motion::BodyPosesConfig{});
+    for (auto _ : state)
+        benchmark::DoNotOptimize(kinematics::estimate_kinematics(
+            tracks, seg.labels, poses.T_camera_body, kinematics::KinematicsConfig{}));
+}
+BENCHMARK(BM_Kinematics)->Args({300, 150})->Args({1000, 150})->Args({3000, 150})
+    ->Unit(benchmark::kMillisecond);
+
 // Clustering + per-body poses + joint detection and tree (what the paper timed together).
 void BM_ClusteringAndJoints(benchmark::State& state) {
     const FeatureTracks tracks = make_scene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
@@ -83,7 +107,8 @@ void BM_ClusteringAndJoints(benchmark::State& state) {
     }
     state.counters["joints"] = joints;
 }
-BENCHMARK(BM_ClusteringAndJoints)->Args({300, 150})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClusteringAndJoints)->Args({300, 150})->Args({1000, 150})->Args({3000, 150})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

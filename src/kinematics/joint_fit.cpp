@@ -11,6 +11,7 @@
 #include "articulate/core/se3.hpp"
 #include "articulate/motion/rigid_fit.hpp"
 #include "joint_hypotheses.hpp"
+#include "trajectory_choice.hpp"
 
 namespace articulate::kinematics {
 
@@ -23,33 +24,36 @@ using detail::Hypothesis;
 using detail::Traj;
 constexpr size_t idx(JointType t) { return static_cast<size_t>(t); }
 
+/// Keyframes of the chosen trajectories (and the data every hypothesis reads).
+Data keyframe_data(std::vector<const Traj*> trajs, const Eigen::Vector3d& centroid, int frames,
+                   const JointFitConfig& config);
+
 /// Up to max_trajectories of the best-observed trajectories, evenly spread over the input order
 /// (features are usually ordered spatially by the tracker), so the choice is deterministic.
 Data select_trajectories(const std::vector<Traj>& in, const JointFitConfig& config) {
-    Data d;
-    d.frames = in.empty() ? 0 : static_cast<int>(in.front().size());
+    const int frames = in.empty() ? 0 : static_cast<int>(in.front().size());
     std::vector<int> counts;
-    int best = 0;
-    for (const Traj& t : in) {
-        counts.push_back(static_cast<int>(t.size()) == d.frames ? count_valid(t) : 0);
-        best = std::max(best, counts.back());
-    }
-    std::vector<const Traj*> candidates;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int n_sum = 0;
+    std::vector<Eigen::Vector3d> first(in.size(), Eigen::Vector3d::Constant(std::nan("")));
     for (size_t i = 0; i < in.size(); ++i) {
-        if (counts[i] < config.min_observations) continue;
+        counts.push_back(static_cast<int>(in[i].size()) == frames ? count_valid(in[i]) : 0);
         for (const auto& p : in[i])
             if (p.allFinite()) {
-                sum += p;
-                ++n_sum;
+                first[i] = p;
                 break;
             }
-        if (2 * counts[i] >= best) candidates.push_back(&in[i]);
     }
-    if (n_sum > 0) d.centroid = sum / n_sum;
-    const size_t m = std::min(candidates.size(), static_cast<size_t>(config.max_trajectories));
-    for (size_t k = 0; k < m; ++k) d.trajs.push_back(candidates[k * candidates.size() / m]);
+    const detail::TrajectoryChoice choice = detail::choose_trajectories(counts, first, config);
+    std::vector<const Traj*> trajs;
+    for (size_t i : choice.indices) trajs.push_back(&in[i]);
+    return keyframe_data(std::move(trajs), choice.centroid, frames, config);
+}
+
+Data keyframe_data(std::vector<const Traj*> trajs, const Eigen::Vector3d& centroid, int frames,
+                   const JointFitConfig& config) {
+    Data d;
+    d.frames = frames;
+    d.centroid = centroid;
+    d.trajs = std::move(trajs);
     // Keyframes: a frame joins when the trajectories moved by more than keyframe_motion since
     // the last keyframe (median over trajectories). A handle at rest repeats one measurement;
     // counting it once per frame would let a dwell outvote the motion.
@@ -68,11 +72,13 @@ Data select_trajectories(const std::vector<Traj>& in, const JointFitConfig& conf
                 moved.push_back((p - last[i]).norm());
         }
         if (!fresh && moved.empty()) continue;
+        // The median (element size / 2 of the sorted distances) exceeds keyframe_motion exactly
+        // when at least size - size / 2 of the distances do: a count instead of a selection.
         bool k = fresh;
         if (!k) {
-            std::nth_element(moved.begin(), moved.begin() + static_cast<long>(moved.size() / 2),
-                             moved.end());
-            k = moved[moved.size() / 2] > config.keyframe_motion;
+            const auto above = std::count_if(moved.begin(), moved.end(),
+                                             [&](double m) { return m > config.keyframe_motion; });
+            k = static_cast<size_t>(above) >= moved.size() - moved.size() / 2;
         }
         if (!k) continue;
         keep[static_cast<size_t>(f)] = true;
@@ -226,14 +232,13 @@ std::optional<RigidTrajectory> motion_of_features(const Data& d, const JointFitC
     return out;
 }
 
-JointFitResult fit(const std::vector<Traj>& trajectories, const RigidTrajectory* poses,
-                   const JointFitConfig& config) {
+/// The model selection on the chosen trajectories; d is empty for invalid configs.
+JointFitResult fit(const Data& d, const RigidTrajectory* poses, const JointFitConfig& config) {
     JointFitResult result;
     if (std::string why; !config.is_valid(&why)) {
         result.message = "invalid config: " + why;
         return result;
     }
-    const Data d = select_trajectories(trajectories, config);
     if (d.trajs.empty()) {
         result.message = "no trajectory with at least " + std::to_string(config.min_observations) +
                          " valid frames";
@@ -331,14 +336,54 @@ bool JointFitConfig::is_valid(std::string* why) const {
     return true;
 }
 
+namespace detail {
+
+TrajectoryChoice choose_trajectories(const std::vector<int>& valid_frames,
+                                     const std::vector<Eigen::Vector3d>& first_valid,
+                                     const JointFitConfig& config) {
+    TrajectoryChoice choice;
+    int best = 0;
+    for (int c : valid_frames) best = std::max(best, c);
+    std::vector<size_t> candidates;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n_sum = 0;
+    for (size_t i = 0; i < valid_frames.size(); ++i) {
+        if (valid_frames[i] < config.min_observations) continue;
+        sum += first_valid[i];
+        ++n_sum;
+        if (2 * valid_frames[i] >= best) candidates.push_back(i);
+    }
+    if (n_sum > 0) choice.centroid = sum / n_sum;
+    const size_t m = std::min(candidates.size(), static_cast<size_t>(config.max_trajectories));
+    for (size_t k = 0; k < m; ++k) choice.indices.push_back(candidates[k * candidates.size() / m]);
+    return choice;
+}
+
+JointFitResult fit_joint_chosen(const std::vector<Traj>& chosen, const TrajectoryChoice& choice,
+                                int frames, const RigidTrajectory& T_parent_child,
+                                const JointFitConfig& config) {
+    std::vector<const Traj*> trajs;
+    for (const Traj& t : chosen) trajs.push_back(&t);
+    const Data d = config.is_valid()
+                       ? keyframe_data(std::move(trajs), choice.centroid, frames, config)
+                       : Data{};
+    return fit(d, &T_parent_child, config);
+}
+
+}  // namespace detail
+
 JointFitResult fit_joint(const std::vector<Traj>& child_trajectories_in_parent,
                          const JointFitConfig& config) {
-    return fit(child_trajectories_in_parent, nullptr, config);
+    const Data d =
+        config.is_valid() ? select_trajectories(child_trajectories_in_parent, config) : Data{};
+    return fit(d, nullptr, config);
 }
 
 JointFitResult fit_joint(const std::vector<Traj>& child_trajectories_in_parent,
                          const RigidTrajectory& T_parent_child, const JointFitConfig& config) {
-    return fit(child_trajectories_in_parent, &T_parent_child, config);
+    const Data d =
+        config.is_valid() ? select_trajectories(child_trajectories_in_parent, config) : Data{};
+    return fit(d, &T_parent_child, config);
 }
 
 }  // namespace articulate::kinematics

@@ -67,31 +67,42 @@ int prismatic_residuals(const Data& d, const Eigen::Vector3d& a, double thr,
                         size_t max_trajs = std::numeric_limits<size_t>::max()) {
     int inliers = 0;
     const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - a * a.transpose();
+    // This scores every RANSAC direction: the projections P x of a trajectory's observations are
+    // taken once and reused by the three passes below (same values, a third of the products).
+    std::vector<Eigen::Vector3d> proj;
+    std::vector<size_t> at;
     for (size_t i = 0; i < std::min(d.trajs.size(), max_trajs); ++i) {
         const Traj& t = d.key[i];
         Eigen::Vector3d offset = P * mean_of(t);
-        std::vector<double> e2(t.size(), std::nan(""));
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        proj.clear();
+        at.clear();
+        for (size_t k = 0; k < t.size(); ++k)
+            if (t[k].allFinite()) {
+                proj.push_back(P * t[k]);
+                at.push_back(k);
+            }
         for (int round = 0; round < 2; ++round) {
             Eigen::Vector3d s = Eigen::Vector3d::Zero();
             int n = 0;
-            for (size_t k = 0; k < t.size(); ++k) {
-                if (!t[k].allFinite()) continue;
-                e2[k] = (P * t[k] - offset).squaredNorm();
-                if (e2[k] <= thr * thr) {
-                    s += P * t[k];
+            for (const Eigen::Vector3d& q : proj)
+                if ((q - offset).squaredNorm() <= thr * thr) {
+                    s += q;
                     ++n;
                 }
-            }
             if (n > 0) offset = s / n;
         }
-        for (size_t k = 0; k < t.size(); ++k) {
-            if (!t[k].allFinite()) continue;
-            e2[k] = (P * t[k] - offset).squaredNorm();
-            if (e2[k] <= thr * thr) {
+        std::vector<double> e2;
+        if (e2_out) e2.assign(t.size(), std::nan(""));
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (size_t j = 0; j < proj.size(); ++j) {
+            const double e = (proj[j] - offset).squaredNorm();
+            if (e2_out) e2[at[j]] = e;
+            if (e <= thr * thr) {
                 ++inliers;
-                lo = std::min(lo, a.dot(t[k]));
-                hi = std::max(hi, a.dot(t[k]));
+                if (travel_out) {
+                    lo = std::min(lo, a.dot(t[at[j]]));
+                    hi = std::max(hi, a.dot(t[at[j]]));
+                }
             }
         }
         if (e2_out) (*e2_out)[i] = std::move(e2);
@@ -230,13 +241,14 @@ Hypothesis prismatic_hypothesis(const Data& d, const JointFitConfig& config, con
     h.log_lik = 0.0;
     int inliers = 0;
     for (size_t i = 0; i < d.trajs.size(); ++i) {
+        const double latent = dens.latent(travel[i]);  // per trajectory, not per observation
         for (size_t k = 0; k < e2[i].size(); ++k) {
             const double e = e2[i][k];
             if (!std::isfinite(e)) continue;
             const bool along = std::abs(axial[i][k]) <= thr;
             const bool in = along && e <= thr * thr;
             inliers += in ? 1 : 0;
-            h.log_lik += dens.mix(along ? dens.latent(travel[i]) + dens.gauss(2, e) : kNegInf);
+            h.log_lik += dens.mix(along ? latent + dens.gauss(2, e) : kNegInf);
         }
         h.num_params += 2.0;  // the line's perpendicular offset
     }
@@ -425,9 +437,10 @@ Hypothesis revolute_hypothesis(const Data& d, const JointFitConfig& config, cons
                 gap = std::max(gap, in_ang[k] - in_ang[k - 1]);
             arc = 2.0 * std::numbers::pi - gap;
         }
+        const double latent = dens.latent(r * arc);  // per trajectory, not per observation
         for (double e : e2) {
             inliers += e <= thr * thr ? 1 : 0;
-            h.log_lik += dens.mix(dens.latent(r * arc) + dens.gauss(2, e));
+            h.log_lik += dens.mix(latent + dens.gauss(2, e));
         }
         h.num_params += 2.0;  // radius and height of the trajectory's circle
     }

@@ -46,22 +46,24 @@ struct Density {
         : sigma(c.noise_sigma),
           log_workspace(-3.0 * std::log(c.workspace_extent)),
           log_inlier_weight(std::log1p(-c.outlier_probability)),
-          log_outlier(std::log(c.outlier_probability) - 3.0 * std::log(c.workspace_extent)) {}
-    /// Gaussian in `dims` dimensions at squared distance e2.
+          log_outlier(std::log(c.outlier_probability) - 3.0 * std::log(c.workspace_extent)),
+          log_two_pi_variance(std::log(2.0 * std::numbers::pi * sigma * sigma)) {}
+    /// Gaussian in `dims` dimensions at squared distance e2 (evaluated per observation).
     double gauss(int dims, double e2) const {
-        return -0.5 * dims * std::log(2.0 * std::numbers::pi * sigma * sigma) -
-               e2 / (2.0 * sigma * sigma);
+        return -0.5 * dims * log_two_pi_variance - e2 / (2.0 * sigma * sigma);
     }
     /// A latent coordinate spread uniformly over `range` [m], blurred by the noise.
     double latent(double range) const {
         return -std::log(range + sigma * std::sqrt(2.0 * std::numbers::pi));
     }
+    /// log(w_in p + w_out p_out), shifted by the larger term; that term's exp(0) is exactly 1.
     double mix(double log_p) const {
         const double a = log_inlier_weight + log_p, b = log_outlier;
         const double hi = std::max(a, b);
-        return hi + std::log(std::exp(a - hi) + std::exp(b - hi));
+        return hi + std::log(hi == a ? 1.0 + std::exp(b - hi) : std::exp(a - hi) + 1.0);
     }
     double sigma, log_workspace, log_inlier_weight, log_outlier;
+    double log_two_pi_variance;  ///< log(2 pi sigma^2)
 };
 
 /// Rigid: every trajectory stays at one point (Katz 2013 Sec. IV-D: "relative motion within

@@ -5,6 +5,8 @@
 #include <limits>
 #include <map>
 
+#include "trajectory_choice.hpp"
+
 namespace articulate::kinematics {
 
 namespace {
@@ -17,26 +19,44 @@ int first_valid(const RigidTrajectory& T) {
     return -1;
 }
 
-/// The child's feature trajectories in the parent's frame (Katz 2013 Sec. IV-D: relative motion).
-std::vector<Traj> child_in_parent(const FeatureTracks& tracks,
-                                  const std::vector<int>& child_features,
-                                  const RigidTrajectory& T_camera_parent) {
+/// fit_joint on the child's feature trajectories in the parent's frame (Katz 2013 Sec. IV-D:
+/// relative motion). fit_joint uses at most max_trajectories of them, chosen by their numbers of
+/// valid frames, and the others only through their first position; so only the chosen ones are
+/// mapped into the parent's frame in every frame (the same result as mapping all of them).
+JointFitResult fit_child_in_parent(const FeatureTracks& tracks,
+                                   const std::vector<int>& child_features,
+                                   const RigidTrajectory& T_camera_parent,
+                                   const RigidTrajectory& T_parent_child,
+                                   const JointFitConfig& config) {
     const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::nan(""));
+    const int frames = tracks.num_frames();
     std::vector<Pose, Eigen::aligned_allocator<Pose>> T_parent_camera;
     for (const Pose& T : T_camera_parent.T_camera_body) T_parent_camera.push_back(T.inverse());
-    std::vector<Traj> out;
-    out.reserve(child_features.size());
-    for (int f : child_features) {
-        Traj traj(static_cast<size_t>(tracks.num_frames()), nan);
-        for (int t = 0; t < tracks.num_frames(); ++t) {
-            const TrackObservation& o = tracks.at(f, t);
-            if (o.has_point && T_camera_parent.valid[static_cast<size_t>(t)])
-                traj[static_cast<size_t>(t)] =
-                    T_parent_camera[static_cast<size_t>(t)] * o.point.cast<double>();
+    const auto usable = [&](int f, int t) {
+        const TrackObservation& o = tracks.at(f, t);
+        return o.has_point && T_camera_parent.valid[static_cast<size_t>(t)] && o.point.allFinite();
+    };
+    const auto in_parent = [&](int f, int t) -> Eigen::Vector3d {
+        return T_parent_camera[static_cast<size_t>(t)] * tracks.at(f, t).point.cast<double>();
+    };
+    std::vector<int> counts(child_features.size(), 0);
+    std::vector<Eigen::Vector3d> first(child_features.size(), nan);
+    for (size_t i = 0; i < child_features.size(); ++i)
+        for (int t = 0; t < frames; ++t) {
+            if (!usable(child_features[i], t)) continue;
+            if (counts[i]++ == 0) first[i] = in_parent(child_features[i], t);
         }
-        out.push_back(std::move(traj));
+    const detail::TrajectoryChoice choice = detail::choose_trajectories(counts, first, config);
+    std::vector<Traj> chosen;
+    chosen.reserve(choice.indices.size());
+    for (size_t i : choice.indices) {
+        Traj traj(static_cast<size_t>(frames), nan);
+        for (int t = 0; t < frames; ++t)
+            if (usable(child_features[i], t))
+                traj[static_cast<size_t>(t)] = in_parent(child_features[i], t);
+        chosen.push_back(std::move(traj));
     }
-    return out;
+    return detail::fit_joint_chosen(chosen, choice, frames, T_parent_child, config);
 }
 
 RigidTrajectory relative_poses(const RigidTrajectory& T_camera_parent,
@@ -137,9 +157,8 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
         if (auto it = fitted.find(key); it != fitted.end()) return result.pairs[it->second];
         const auto& Tp = T_camera_body[static_cast<size_t>(parent)];
         const auto& Tc = T_camera_body[static_cast<size_t>(child)];
-        result.pairs.push_back(
-            fit_joint(child_in_parent(tracks, members[static_cast<size_t>(child)], Tp),
-                      relative_poses(Tp, Tc), config.joint));
+        result.pairs.push_back(fit_child_in_parent(tracks, members[static_cast<size_t>(child)], Tp,
+                                                   relative_poses(Tp, Tc), config.joint));
         result.pair_ids.push_back(key);
         fitted[key] = result.pairs.size() - 1;
         return result.pairs.back();

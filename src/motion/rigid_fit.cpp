@@ -1,6 +1,7 @@
 #include "articulate/motion/rigid_fit.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -11,33 +12,55 @@ namespace {
 
 using Points = std::vector<Eigen::Vector3d>;
 
-/// Kabsch/Umeyama least squares over the selected correspondences (no scaling).
+/// Kabsch/Umeyama least squares over the selected correspondences (Umeyama 1991, Eqs. 34-40,
+/// no scaling): the steps of Eigen::umeyama, on fixed-size sums over the points instead of
+/// dynamic 3 x N copies and a general matrix product (this runs ~450 times per sequence).
 Pose umeyama_fit(const Points& src, const Points& dst, const std::vector<int>& idx) {
-    Eigen::Matrix3Xd a(3, idx.size()), b(3, idx.size());
-    for (size_t k = 0; k < idx.size(); ++k) {
-        a.col(static_cast<Eigen::Index>(k)) = src[static_cast<size_t>(idx[k])];
-        b.col(static_cast<Eigen::Index>(k)) = dst[static_cast<size_t>(idx[k])];
+    Eigen::Vector3d src_mean = Eigen::Vector3d::Zero(), dst_mean = Eigen::Vector3d::Zero();
+    for (int i : idx) {
+        src_mean += src[static_cast<size_t>(i)];
+        dst_mean += dst[static_cast<size_t>(i)];
     }
+    const double one_over_n = 1.0 / static_cast<double>(idx.size());
+    src_mean *= one_over_n;
+    dst_mean *= one_over_n;
+    Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();  // Eq. (38)
+    for (int i : idx)
+        sigma.noalias() += (dst[static_cast<size_t>(i)] - dst_mean) *
+                           (src[static_cast<size_t>(i)] - src_mean).transpose();
+    sigma *= one_over_n;
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Vector3d S = Eigen::Vector3d::Ones();  // Eq. (39): a rotation, never a reflection
+    if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) S(2) = -1;
     Pose T = Pose::Identity();
-    T.matrix() = Eigen::umeyama(a, b, false);
+    T.linear() = svd.matrixU() * S.asDiagonal() * svd.matrixV().transpose();  // Eq. (40)
+    T.translation() = dst_mean - T.linear() * src_mean;
     return T;
 }
 
-/// Inliers of T, and their number; the squared residuals are summed into *sq.
+/// Inliers of T, and their number; the squared residuals of the inliers are summed into sq.
+/// With to_beat >= 0 (a RANSAC hypothesis against the best so far), stops and returns -1 as soon
+/// as the count can no longer exceed to_beat; inliers and sq are then incomplete.
 int count_inliers(const Points& src, const Points& dst, const Pose& T, double threshold,
-                  std::vector<bool>& inliers, double* sq) {
+                  std::vector<bool>& inliers, double& sq, int to_beat = -1) {
     const double t2 = threshold * threshold;
+    const Eigen::Matrix3d R = T.linear();
+    const Eigen::Vector3d t = T.translation();
+    const int total = static_cast<int>(src.size());
     int n = 0;
     double s = 0.0;
-    for (size_t i = 0; i < src.size(); ++i) {
-        const double r2 = (T * src[i] - dst[i]).squaredNorm();
-        inliers[i] = r2 <= t2;
-        if (inliers[i]) {
+    for (int i = 0; i < total; ++i) {
+        const size_t k = static_cast<size_t>(i);
+        const double r2 = (R * src[k] + t - dst[k]).squaredNorm();
+        inliers[k] = r2 <= t2;
+        if (inliers[k]) {
             ++n;
             s += r2;
+        } else if (to_beat >= 0 && n + (total - 1 - i) <= to_beat) {
+            return -1;
         }
     }
-    if (sq) *sq = s;
+    sq = s;
     return n;
 }
 
@@ -95,7 +118,11 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
     // the refit on its inliers below suffices.
     std::vector<bool> inliers(static_cast<size_t>(n)), best(static_cast<size_t>(n));
     Pose T_best = umeyama_fit(src, dst, all);
-    int best_count = count_inliers(src, dst, T_best, config.inlier_threshold, best, nullptr);
+    double sq = 0.0, best_sq = 0.0;
+    int best_count = count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq);
+    // The points T_best was fitted to; a refit on the same points gives the same pose, so it can
+    // be skipped. A RANSAC sample's pose is fitted to three points only: none are marked.
+    std::vector<bool> fitted_to(static_cast<size_t>(n), true);
 
     if (best_count < n && best_count < config.accept_plain_share * n) {
         std::mt19937 rng(static_cast<std::mt19937::result_type>(config.seed));
@@ -119,11 +146,14 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
                 continue;
             if (degenerate(src, sample, config.inlier_threshold)) continue;
             const Pose T = umeyama_fit(src, dst, sample);
-            const int count = count_inliers(src, dst, T, config.inlier_threshold, inliers, nullptr);
+            const int count =
+                count_inliers(src, dst, T, config.inlier_threshold, inliers, sq, best_count);
             if (count > best_count) {
                 best_count = count;
-                best = inliers;
+                best_sq = sq;
+                std::swap(best, inliers);
                 T_best = T;
+                fitted_to.assign(static_cast<size_t>(n), false);
                 needed = samples_needed(count);
             }
         }
@@ -133,24 +163,28 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
         return result;
     }
     // Refit on the inliers, then take the inliers of the refined pose (one local optimisation
-    // step).
+    // step). When the inliers are the points the pose was fitted to, the refit would return the
+    // same pose and inliers: stop (the common case of a body without outliers).
+    std::vector<bool> refined(static_cast<size_t>(n));
     for (int round = 0; round < 2; ++round) {
+        if (best == fitted_to) break;
         const std::vector<int> idx = indices_of(best);
         if (static_cast<int>(idx.size()) < config.min_points) break;
         const Pose T = umeyama_fit(src, dst, idx);
-        std::vector<bool> refined(static_cast<size_t>(n));
-        const int count = count_inliers(src, dst, T, config.inlier_threshold, refined, nullptr);
+        const int count = count_inliers(src, dst, T, config.inlier_threshold, refined, sq);
         if (count < best_count && round > 0) break;
         T_best = T;
-        best = refined;
+        fitted_to = best;
+        std::swap(best, refined);
         best_count = count;
+        best_sq = sq;
     }
-    double sq = 0.0;
-    result.num_inliers = count_inliers(src, dst, T_best, config.inlier_threshold, best, &sq);
+    result.num_inliers = best_count;
     if (result.num_inliers < config.min_points) {
         result.message = "no rigid motion agrees with enough points";
         return result;
     }
+    sq = best_sq;
     result.ok = true;
     result.T_dst_src = T_best;
     result.rms = std::sqrt(sq / result.num_inliers);

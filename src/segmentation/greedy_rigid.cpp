@@ -16,46 +16,31 @@ namespace articulate::segmentation {
 namespace {
 
 /// Features with enough 3-D observations to be compared at all.
-std::vector<int> usable_features(const FeatureTracks& tracks, int min_frames) {
+std::vector<int> usable_features(const std::vector<int>& num_points, int min_frames) {
     std::vector<int> out;
-    for (int f = 0; f < tracks.num_features(); ++f)
-        if (tracks.num_points(f) >= min_frames) out.push_back(f);
+    for (int f = 0; f < static_cast<int>(num_points.size()); ++f)
+        if (num_points[static_cast<size_t>(f)] >= min_frames) out.push_back(f);
     return out;
 }
 
-/// Whether a feature stays within epsilon of where it was first seen: it does not move in the
+/// Whether feature a stays within epsilon of where it was first seen: it does not move in the
 /// camera (Katz 2013, Sec. IV-B: the background cluster of a static camera).
-bool is_still(const FeatureTracks& tracks, int f, double epsilon) {
-    const TrackObservation* first = nullptr;
-    for (int t = 0; t < tracks.num_frames(); ++t) {
-        const TrackObservation& o = tracks.at(f, t);
-        if (!o.has_point) continue;
-        if (!first) first = &o;
-        else if ((o.point - first->point).norm() >= epsilon) return false;
-    }
-    return first != nullptr;
-}
-
-/// Each feature's 3-D points averaged over +-h frames (frames with a point only; a frame
-/// without a point stays without one).
-FeatureTracks smooth_points(const FeatureTracks& tracks, int h) {
-    FeatureTracks out = tracks;
-    if (h <= 0) return out;
-    const int k = tracks.num_frames();
-    for (int f = 0; f < tracks.num_features(); ++f)
-        for (int t = 0; t < k; ++t) {
-            if (!tracks.at(f, t).has_point) continue;
-            Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-            int count = 0;
-            for (int u = std::max(0, t - h); u <= std::min(k - 1, t + h); ++u) {
-                const TrackObservation& o = tracks.at(f, u);
-                if (!o.has_point) continue;
-                sum += o.point;
-                ++count;
-            }
-            out.at(f, t).point = sum / static_cast<float>(count);
+bool is_still(const FramePoints& p, int a, double epsilon) {
+    const size_t n = static_cast<size_t>(p.n);
+    bool seen = false;
+    Eigen::Vector3f first;
+    for (size_t t = 0; t < static_cast<size_t>(p.k); ++t) {
+        const size_t at = t * n + static_cast<size_t>(a);
+        if (!p.has_point(a, static_cast<int>(t))) continue;
+        const Eigen::Vector3f x(p.x[at], p.y[at], p.z[at]);
+        if (!seen) {
+            first = x;
+            seen = true;
+        } else if ((x - first).norm() >= epsilon) {
+            return false;
         }
-    return out;
+    }
+    return seen;
 }
 
 /// Grows one cluster from `seed` members: repeatedly adds the unassigned feature that agrees
@@ -96,17 +81,29 @@ std::vector<int> grow_cluster(const PairwiseRanges& R, const std::vector<int>& s
     return members;
 }
 
-/// Median of the distance ranges between the members of a and b over pairs seen together;
-/// infinity when no pair was.
-float median_cross_range(const PairwiseRanges& R, const std::vector<int>& a,
-                         const std::vector<int>& b, int min_covisible) {
-    std::vector<float> r;
+/// Median of the distance ranges between the members of a and b over pairs seen together, if it
+/// is below `bound`; infinity when it is not or when no pair was seen. The median (element
+/// size / 2 of the sorted ranges) is below the bound exactly when more than size / 2 ranges
+/// are: a counting pass decides that without storing or sorting, and most candidate clusters
+/// (other bodies) fail it.
+float median_cross_range_below(const PairwiseRanges& R, const std::vector<int>& a,
+                               const std::vector<int>& b, int min_covisible, float bound,
+                               std::vector<float>& buffer) {
+    const float inf = std::numeric_limits<float>::infinity();
+    size_t seen = 0, below = 0;
     for (int i : a)
         for (int j : b)
-            if (R.covisible_at(i, j) >= min_covisible) r.push_back(R.range_at(i, j));
-    if (r.empty()) return std::numeric_limits<float>::infinity();
-    auto mid = r.begin() + static_cast<long>(r.size() / 2);
-    std::nth_element(r.begin(), mid, r.end());
+            if (R.covisible_at(i, j) >= min_covisible) {
+                ++seen;
+                below += R.range_at(i, j) < bound ? 1 : 0;
+            }
+    if (seen == 0 || below <= seen / 2) return inf;
+    buffer.clear();
+    for (int i : a)
+        for (int j : b)
+            if (R.covisible_at(i, j) >= min_covisible) buffer.push_back(R.range_at(i, j));
+    auto mid = buffer.begin() + static_cast<long>(buffer.size() / 2);
+    std::nth_element(buffer.begin(), mid, buffer.end());
     return *mid;
 }
 
@@ -115,6 +112,7 @@ float median_cross_range(const PairwiseRanges& R, const std::vector<int>& a,
 int merge_clusters(const PairwiseRanges& R, std::vector<std::vector<int>>& clusters,
                    bool fixed_background, const GreedyConfig& cfg) {
     int merged = 0;
+    std::vector<float> buffer;
     for (;;) {
         std::vector<size_t> order(clusters.size());
         std::iota(order.begin(), order.end(), size_t{0});
@@ -129,8 +127,9 @@ int merge_clusters(const PairwiseRanges& R, std::vector<std::vector<int>>& clust
             float best_range = static_cast<float>(cfg.epsilon_motion);
             for (size_t b = 0; b < clusters.size(); ++b) {
                 if (b == a || clusters[b].size() < clusters[a].size()) continue;
-                const float r = median_cross_range(R, clusters[a], clusters[b],
-                                                   cfg.min_covisible_frames);
+                const float r = median_cross_range_below(R, clusters[a], clusters[b],
+                                                         cfg.min_covisible_frames, best_range,
+                                                         buffer);
                 if (r < best_range) {
                     best_range = r;
                     best = b;
@@ -173,7 +172,10 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     result.labels.assign(static_cast<size_t>(tracks.num_features()), -1);
 
     // Step 0: only features with enough 3-D observations take part.
-    const std::vector<int> features = usable_features(tracks, config.min_feature_frames);
+    std::vector<int> num_points(static_cast<size_t>(tracks.num_features()));
+    for (int f = 0; f < tracks.num_features(); ++f)
+        num_points[static_cast<size_t>(f)] = tracks.num_points(f);
+    const std::vector<int> features = usable_features(num_points, config.min_feature_frames);
     const int n = static_cast<int>(features.size());
     result.num_dropped_few_frames = tracks.num_features() - n;
     if (n < config.min_cluster_size) {
@@ -185,8 +187,9 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     }
 
     // Step 1: pairwise distance ranges, once (O(k n^2)), on temporally smoothed points.
-    const FeatureTracks smoothed = smooth_points(tracks, config.smoothing_half_window);
-    const PairwiseRanges R = compute_pairwise_ranges(smoothed, features);
+    FramePoints points = frame_points(tracks, features);
+    smooth_frame_points(points, config.smoothing_half_window);
+    const PairwiseRanges R = compute_pairwise_ranges(points);
 
     // Step 2: the background cluster from the features that stay still (static camera).
     std::vector<int> cluster_of(static_cast<size_t>(n), -1);
@@ -194,7 +197,7 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     if (config.static_camera) {
         std::vector<int> still;
         for (int a = 0; a < n; ++a)
-            if (is_still(smoothed, features[static_cast<size_t>(a)], config.epsilon_motion))
+            if (is_still(points, a, config.epsilon_motion))
                 still.push_back(a);
         if (static_cast<int>(still.size()) >= config.min_cluster_size) {
             clusters.push_back(grow_cluster(R, still, cluster_of, config));
@@ -207,8 +210,8 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     std::vector<int> order(static_cast<size_t>(n));
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-        return tracks.num_points(features[static_cast<size_t>(a)]) >
-               tracks.num_points(features[static_cast<size_t>(b)]);
+        return num_points[static_cast<size_t>(features[static_cast<size_t>(a)])] >
+               num_points[static_cast<size_t>(features[static_cast<size_t>(b)])];
     });
     for (int s : order) {
         if (cluster_of[static_cast<size_t>(s)] >= 0) continue;

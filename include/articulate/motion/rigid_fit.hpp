@@ -1,7 +1,8 @@
 #pragma once
-// Least-squares rigid transform between corresponding 3-D point sets (Kabsch/Umeyama, via
-// Eigen::umeyama) inside RANSAC, so that badly tracked features do not bend a body's pose
-// (Katz et al., ICRA 2013, Sec. IV-C: each body's pose from its features by SVD).
+// Least-squares rigid transform between corresponding 3-D point sets (Kabsch/Umeyama: the
+// steps of Eigen::umeyama on fixed-size sums, with Eigen's 3x3 JacobiSVD) inside RANSAC, so that
+// badly tracked features do not bend a body's pose (Katz et al., ICRA 2013, Sec. IV-C: each
+// body's pose from its features by SVD).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -39,7 +40,8 @@ struct RigidFitResult {
 };
 
 /// Fits dst ~= T_dst_src * src. Starts with the plain least-squares fit over all points and only
-/// samples when it explains less than accept_plain_share; the final pose is refit on the inliers.
+/// samples when it explains less than accept_plain_share; the final pose is refit on the inliers
+/// (skipped when they are the points the pose was fitted to: the refit would return it unchanged).
 RigidFitResult fit_rigid(const std::vector<Eigen::Vector3d>& src,
                          const std::vector<Eigen::Vector3d>& dst, const RigidFitConfig& config);
 

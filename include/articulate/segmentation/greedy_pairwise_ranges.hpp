@@ -12,7 +12,7 @@ namespace articulate::segmentation {
 
 struct PairwiseRanges {
     int n = 0;
-    std::vector<float> range;            ///< [m] d_max - d_min, row-major n x n, symmetric
+    std::vector<float> range;              ///< [m] d_max - d_min, row-major n x n, symmetric
     std::vector<std::uint16_t> covisible;  ///< frames in which both features have a 3-D point
 
     float range_at(int i, int j) const { return range[idx(i, j)]; }
@@ -24,8 +24,37 @@ private:
     }
 };
 
+/// The 3-D points of n features over k frames, frame-major (entry t * n + a) as separate x, y, z
+/// arrays, NaN where feature a has no point in frame t; plus a bit mask of the frames with a
+/// point per feature. The layout the O(k n^2) loop of compute_pairwise_ranges streams through.
+struct FramePoints {
+    int n = 0;
+    int k = 0;
+    std::vector<float> x, y, z;
+    int mask_words = 0;               ///< 64-bit words per feature in `seen`
+    std::vector<std::uint64_t> seen;  ///< bit t of feature a: word a * mask_words + t / 64
+
+    bool has_point(int a, int t) const {
+        const size_t word =
+            static_cast<size_t>(a) * static_cast<size_t>(mask_words) + static_cast<size_t>(t / 64);
+        return (seen[word] >> (t % 64)) & 1u;
+    }
+};
+
+/// The listed features' points (indices into tracks); feature a of the result is features[a].
+FramePoints frame_points(const FeatureTracks& tracks, const std::vector<int>& features);
+
+/// Replaces each point by the mean of the feature's points within +-half_window frames (frames
+/// with a point only; a frame without a point stays without one): Katz's ranges on raw Kinect
+/// depth are dominated by its per-frame noise (GreedyConfig::smoothing_half_window).
+void smooth_frame_points(FramePoints& points, int half_window);
+
 /// Ranges between the listed features (indices into tracks); entry (a, b) refers to
 /// features[a] and features[b]. Pairs never seen together get range 0 and covisible 0.
-PairwiseRanges compute_pairwise_ranges(const FeatureTracks& tracks, const std::vector<int>& features);
+PairwiseRanges compute_pairwise_ranges(const FeatureTracks& tracks,
+                                       const std::vector<int>& features);
+
+/// The same on points already laid out frame-major.
+PairwiseRanges compute_pairwise_ranges(const FramePoints& points);
 
 }  // namespace articulate::segmentation

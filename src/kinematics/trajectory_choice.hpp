@@ -1,0 +1,33 @@
+#pragma once
+// Private to the kinematics stage: which of the child's feature trajectories fit_joint uses.
+// Only up to max_trajectories of them are fitted; the others enter only through their number of
+// valid frames (the choice) and their first valid position (the child's centroid). A caller that
+// computes trajectories on demand (estimate_kinematics maps every child feature into the parent's
+// frame) can therefore choose first and compute only the chosen ones in full.
+#include <Eigen/Core>
+#include <vector>
+
+#include "articulate/core/trajectory.hpp"
+#include "articulate/kinematics/joint_fit.hpp"
+
+namespace articulate::kinematics::detail {
+
+struct TrajectoryChoice {
+    std::vector<size_t> indices;                         ///< into the input, increasing
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< mean first position of the usable
+};
+
+/// valid_frames[i]: finite frames of trajectory i; first_valid[i]: its first finite position
+/// (read only when valid_frames[i] >= min_observations).
+TrajectoryChoice choose_trajectories(const std::vector<int>& valid_frames,
+                                     const std::vector<Eigen::Vector3d>& first_valid,
+                                     const JointFitConfig& config);
+
+/// fit_joint with the poses, on the chosen trajectories only: chosen[k] is trajectory
+/// choice.indices[k] in full (`frames` entries). Same result as fit_joint on all of them.
+JointFitResult fit_joint_chosen(const std::vector<std::vector<Eigen::Vector3d>>& chosen,
+                                const TrajectoryChoice& choice, int frames,
+                                const RigidTrajectory& T_parent_child,
+                                const JointFitConfig& config);
+
+}  // namespace articulate::kinematics::detail
