@@ -119,6 +119,9 @@ void add_eval(CLI::App& app, Action& action) {
     cmd->add_option("--mask-frames", opts->mask_frames,
                     "frames whose label images score the pixel masks (default 3)");
     cmd->add_option("--trials", opts->trials, "separation: seeds per noise level (default 5)");
+    cmd->add_option("--epsilon", opts->epsilon,
+                    "separation: clustering threshold [m] on pairwise distance change "
+                    "(default 0.02)");
     cmd->add_flag("--keep", opts->keep, "suite: keep the rendered sequences in --work");
     cmd->callback([&action, opts] { action = [opts] { return run_eval(*opts); }; });
 }

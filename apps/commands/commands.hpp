@@ -70,6 +70,7 @@ struct EvalOptions {
     int frames = 0;            ///< suite: frames per simulated sequence (0: the scene's)
     int mask_frames = 3;       ///< frames whose label images score the pixel masks
     int trials = 0;            ///< separation: seeds per noise level (0: default)
+    std::optional<double> epsilon;  ///< separation: clustering threshold [m] (default 0.02)
     bool keep = false;         ///< suite: keep the rendered sequences
 };
 int run_eval(const EvalOptions& options);

@@ -60,6 +60,8 @@ void write_outputs(const EvalOptions& o, const std::string& markdown, const nloh
 int run_separation(const EvalOptions& o) {
     eval::SeparationConfig config;
     if (o.trials > 0) config.trials = o.trials;
+    if (o.epsilon) config.greedy.epsilon_motion = *o.epsilon;
+    if (std::string why; !config.is_valid(&why)) throw InputError("", "invalid option: " + why);
     const auto start = std::chrono::steady_clock::now();
     const eval::SeparationResult r =
         eval::run_separation_study(config, [](const std::string& s, int d, int t) {
@@ -70,7 +72,7 @@ int run_separation(const EvalOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::string md =
         "## Separation study (Katz 2013 Fig. 3): greedy segmentation, epsilon_motion " +
-        std::to_string(config.greedy.epsilon_motion * 100).substr(0, 3) + " cm, bodies at " +
+        std::to_string(config.greedy.epsilon_motion * 100).substr(0, 4) + " cm, bodies at " +
         std::to_string(config.distance).substr(0, 3) + " m, " + std::to_string(config.trials) +
         " seeds per level (median)\n\n" + eval::to_markdown(r);
     nlohmann::json j{
