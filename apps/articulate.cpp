@@ -42,6 +42,9 @@ void add_run(CLI::App& app, Action& action) {
     cmd->add_option("--max-frames", opts->max_frames, "use at most this many frames (0: all)");
     cmd->add_option("--epsilon", opts->epsilon_motion,
                     "clustering threshold [m] on pairwise distance change (default 0.02)");
+    cmd->add_option("--epsilon-reference-depth", opts->epsilon_reference_depth,
+                    "scale the clustering threshold with depth^2: epsilon at this depth [m] "
+                    "(default 0: fixed)");
     cmd->add_option("--max-features", opts->max_features, "features tracked at once (default 400)");
     cmd->add_option("--detection-grid", opts->detection_grid,
                     "detect corners per cell of an n x n grid, each with its own threshold "
@@ -122,6 +125,9 @@ void add_eval(CLI::App& app, Action& action) {
     cmd->add_option("--epsilon", opts->epsilon,
                     "separation: clustering threshold [m] on pairwise distance change "
                     "(default 0.02)");
+    cmd->add_option("--epsilon-reference-depth", opts->epsilon_reference_depth,
+                    "separation: scale the threshold with depth^2, epsilon at this depth [m] "
+                    "(default 0: fixed)");
     cmd->add_flag("--keep", opts->keep, "suite: keep the rendered sequences in --work");
     cmd->callback([&action, opts] { action = [opts] { return run_eval(*opts); }; });
 }

@@ -22,6 +22,7 @@ struct RunOptions {
     int overlay_every = 5;         ///< overlay image every n-th frame; 0 = none
     int max_frames = 0;            ///< 0 = all
     std::optional<double> epsilon_motion;  ///< [m] override of the clustering threshold
+    std::optional<double> epsilon_reference_depth;  ///< [m] depth-scaled threshold (0: fixed)
     std::optional<int> max_features;
     std::optional<int> detection_grid;
     std::optional<int> redetect_interval;
@@ -71,6 +72,7 @@ struct EvalOptions {
     int mask_frames = 3;       ///< frames whose label images score the pixel masks
     int trials = 0;            ///< separation: seeds per noise level (0: default)
     std::optional<double> epsilon;  ///< separation: clustering threshold [m] (default 0.02)
+    std::optional<double> epsilon_reference_depth;  ///< separation: depth-scaled threshold [m]
     bool keep = false;         ///< suite: keep the rendered sequences
 };
 int run_eval(const EvalOptions& options);

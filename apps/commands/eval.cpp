@@ -61,6 +61,8 @@ int run_separation(const EvalOptions& o) {
     eval::SeparationConfig config;
     if (o.trials > 0) config.trials = o.trials;
     if (o.epsilon) config.greedy.epsilon_motion = *o.epsilon;
+    if (o.epsilon_reference_depth)
+        config.greedy.epsilon_reference_depth = *o.epsilon_reference_depth;
     if (std::string why; !config.is_valid(&why)) throw InputError("", "invalid option: " + why);
     const auto start = std::chrono::steady_clock::now();
     const eval::SeparationResult r =
@@ -72,7 +74,13 @@ int run_separation(const EvalOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::string md =
         "## Separation study (Katz 2013 Fig. 3): greedy segmentation, epsilon_motion " +
-        std::to_string(config.greedy.epsilon_motion * 100).substr(0, 4) + " cm, bodies at " +
+        std::to_string(config.greedy.epsilon_motion * 100).substr(0, 4) + " cm" +
+        (config.greedy.epsilon_reference_depth > 0.0
+             ? " at " + std::to_string(config.greedy.epsilon_reference_depth).substr(0, 4) +
+                   " m, scaled with depth^2 (at least " +
+                   std::to_string(config.greedy.epsilon_min * 100).substr(0, 4) + " cm)"
+             : std::string()) +
+        ", bodies at " +
         std::to_string(config.distance).substr(0, 3) + " m, " + std::to_string(config.trials) +
         " seeds per level (median)\n\n" + eval::to_markdown(r);
     nlohmann::json j{

@@ -34,6 +34,8 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
         throw InputError("--tracker", "must be klt or sift, not '" + o.tracker + "'");
     }
     if (o.epsilon_motion) c.segmentation.epsilon_motion = *o.epsilon_motion;
+    if (o.epsilon_reference_depth)
+        c.segmentation.epsilon_reference_depth = *o.epsilon_reference_depth;
     if (o.max_features) c.klt.max_features = c.sift.klt.max_features = *o.max_features;
     if (o.detection_grid) c.klt.detection_grid = c.sift.klt.detection_grid = *o.detection_grid;
     if (o.redetect_interval) c.klt.redetect_interval = *o.redetect_interval;

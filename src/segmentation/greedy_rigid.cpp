@@ -43,6 +43,26 @@ bool is_still(const FramePoints& p, int a, double epsilon) {
     return seen;
 }
 
+/// Each feature's threshold: epsilon_motion, or with a reference depth the depth-scaled one
+/// at the feature's median depth over its (smoothed) points.
+std::vector<double> feature_thresholds(const FramePoints& p, const GreedyConfig& cfg) {
+    std::vector<double> eps(static_cast<size_t>(p.n), cfg.epsilon_motion);
+    if (!(cfg.epsilon_reference_depth > 0.0)) return eps;
+    std::vector<float> z;
+    for (int a = 0; a < p.n; ++a) {
+        z.clear();
+        for (int t = 0; t < p.k; ++t)
+            if (p.has_point(a, t))
+                z.push_back(p.z[static_cast<size_t>(t) * static_cast<size_t>(p.n) +
+                                static_cast<size_t>(a)]);
+        if (z.empty()) continue;
+        std::nth_element(z.begin(), z.begin() + static_cast<long>(z.size() / 2), z.end());
+        const double r = z[z.size() / 2] / cfg.epsilon_reference_depth;
+        eps[static_cast<size_t>(a)] = std::max(cfg.epsilon_min, cfg.epsilon_motion * r * r);
+    }
+    return eps;
+}
+
 /// Grows one cluster from `seed` members: repeatedly adds the unassigned feature that agrees
 /// with the members (Katz 2013: with every member; here all but max_violation_fraction of
 /// those seen with it) and is supported by the most members seen with it. Violations and support are updated per added member, O(n) each, so a cluster costs
@@ -154,6 +174,10 @@ bool GreedyConfig::is_valid(std::string* why) const {
     };
     if (!(epsilon_motion > 0.0) || !std::isfinite(epsilon_motion))
         return fail("epsilon_motion must be > 0 [m]");
+    if (!(epsilon_reference_depth >= 0.0) || !std::isfinite(epsilon_reference_depth))
+        return fail("epsilon_reference_depth must be >= 0 [m] (0: fixed epsilon)");
+    if (!(epsilon_min > 0.0) || !std::isfinite(epsilon_min))
+        return fail("epsilon_min must be > 0 [m]");
     if (min_cluster_size < 1) return fail("min_cluster_size must be >= 1");
     if (!(min_cluster_fraction >= 0.0 && min_cluster_fraction < 1.0))
         return fail("min_cluster_fraction must be in [0, 1)");
@@ -189,7 +213,18 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     // Step 1: pairwise distance ranges, once (O(k n^2)), on temporally smoothed points.
     FramePoints points = frame_points(tracks, features);
     smooth_frame_points(points, config.smoothing_half_window);
-    const PairwiseRanges R = compute_pairwise_ranges(points);
+    PairwiseRanges R = compute_pairwise_ranges(points);
+    // With a depth-dependent threshold, each range is rescaled so that the pair's own threshold
+    // maps onto epsilon_motion; every comparison below then stays as in the paper.
+    const std::vector<double> feature_epsilon = feature_thresholds(points, config);
+    if (config.epsilon_reference_depth > 0.0)
+        for (int a = 0; a < n; ++a)
+            for (int b = 0; b < n; ++b) {
+                const double eps = std::max(feature_epsilon[static_cast<size_t>(a)],
+                                            feature_epsilon[static_cast<size_t>(b)]);
+                R.range[static_cast<size_t>(a) * static_cast<size_t>(n) + static_cast<size_t>(b)] *=
+                    static_cast<float>(config.epsilon_motion / eps);
+            }
 
     // Step 2: the background cluster from the features that stay still (static camera).
     std::vector<int> cluster_of(static_cast<size_t>(n), -1);
@@ -197,7 +232,7 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     if (config.static_camera) {
         std::vector<int> still;
         for (int a = 0; a < n; ++a)
-            if (is_still(points, a, config.epsilon_motion))
+            if (is_still(points, a, feature_epsilon[static_cast<size_t>(a)]))
                 still.push_back(a);
         if (static_cast<int>(still.size()) >= config.min_cluster_size) {
             clusters.push_back(grow_cluster(R, still, cluster_of, config));

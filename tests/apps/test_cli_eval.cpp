@@ -139,5 +139,17 @@ TEST(CliEval, SuiteExitsNonZeroWhenACaseCannotRun) {
     EXPECT_NE(r.out.find("could not run"), std::string::npos) << r.out;
 }
 
+// The separation study at the depth-scaled threshold separates the bodies at 1.5 m after
+// 1 cm (the fixed 2 cm needs 2.5 cm: BENCHMARK.md); a negative reference depth is refused.
+TEST(CliEval, SeparationStudyWithDepthScaledThreshold) {
+    const auto r = test::run_cli({"eval", "--suite", "separation", "--trials", "2",
+                                  "--epsilon-reference-depth", "2.4"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("| 0.0500 | 2.6 | 1.0 |"), std::string::npos) << r.out;
+    const auto bad = test::run_cli({"eval", "--suite", "separation", "--epsilon", "-0.01"});
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.err.find("epsilon_motion"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace articulate

@@ -142,6 +142,30 @@ TEST(GreedyRigid, SeparationNeedsRelativeMotionAboveEpsilon) {
     }
 }
 
+// The same boxes at 1.2 m with the depth-dependent threshold (2 cm at 2.4 m, so 0.8 cm here,
+// the floor): they separate after 1 cm of travel, which the fixed 2 cm cannot; a box that
+// does not move still stays one body with its neighbour.
+TEST(GreedyRigid, DepthScaledThresholdSeparatesNearBodiesSooner) {
+    segmentation::GreedyConfig scaled;
+    scaled.epsilon_reference_depth = 2.4;
+    for (double travel : {0.0, 0.005, 0.012}) {
+        const std::vector<SceneBody> bodies{
+            {60, {-0.2, 0, 1.2}, 0.2, kStill},
+            {60, {0.2, 0, 1.2}, 0.2,
+             [=](int t) { return translation({travel * t / 29.0, 0, 0}); }}};
+        const RigidScene s = make_rigid_scene(bodies, 30, 0.0, 0.0, 6);
+        const auto fixed = segmentation::segment_greedy(s.tracks, segmentation::GreedyConfig{});
+        const auto r = segmentation::segment_greedy(s.tracks, scaled);
+        EXPECT_EQ(fixed.num_bodies, 1) << "travel " << travel;
+        EXPECT_EQ(r.num_bodies, travel > scaled.epsilon_min ? 2 : 1) << "travel " << travel;
+    }
+    segmentation::GreedyConfig bad = scaled;
+    bad.epsilon_min = 0.0;
+    std::string why;
+    EXPECT_FALSE(bad.is_valid(&why));
+    EXPECT_NE(why.find("epsilon_min"), std::string::npos);
+}
+
 TEST(GreedyRigid, TooFewFeaturesIsAClearResultNotACrash) {
     const RigidScene s = make_rigid_scene({{3, {0, 0, 1}, 0.2, kStill}}, 10, 0.0, 0.0, 1);
     const auto r = segmentation::segment_greedy(s.tracks, segmentation::GreedyConfig{});

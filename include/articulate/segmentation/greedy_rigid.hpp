@@ -15,6 +15,15 @@ struct GreedyConfig {
     /// this. 2 cm is above the Kinect's depth quantization at 1-2 m (about 0.3-1.2 cm at 1/8 px
     /// disparity, f = 575 px, b = 7.5 cm) for both points of a pair.
     double epsilon_motion = 0.02;
+    /// Depth-dependent threshold (0 = Katz's fixed epsilon_motion). The Kinect's depth step
+    /// grows as z^2, so a pair's threshold is epsilon_motion * (z / epsilon_reference_depth)^2,
+    /// z the median depth of the farther of its two features, and never below epsilon_min:
+    /// near bodies separate after less relative motion, far ones are not split by noise.
+    /// With 2.4 m (2 cm there, 0.8 cm at 1.5 m) two bodies at 1.5 m separate after 1 cm
+    /// instead of 2.5 cm (docs/eval.md, separation study); off by default because a scene
+    /// seen by a moving camera under isotropic 2 mm noise then splits its background.
+    double epsilon_reference_depth = 0.0;  ///< [m]
+    double epsilon_min = 0.008;            ///< [m]
     int min_cluster_size = 5;        ///< smaller clusters are dropped (label -1)
     /// ... and so are clusters with fewer than this share of the usable features: with
     /// Kinect noise, groups of badly tracked features (slipping at depth edges) form small
