@@ -46,8 +46,6 @@ bool KltConfig::is_valid(std::string* why) const {
     if (!(motion_threshold >= 0.0)) return fail("motion_threshold must be >= 0");
     if (!(motion_cell_fraction >= 0.0 && motion_cell_fraction <= 1.0))
         return fail("motion_cell_fraction must be in [0, 1]");
-    if (!(clahe_clip_limit >= 0.0)) return fail("clahe_clip_limit must be >= 0 (0: off)");
-    if (clahe_tiles < 1) return fail("clahe_tiles must be >= 1");
     if (!(min_quality_level >= 0.0 && min_quality_level < 1.0))
         return fail("min_quality_level must be in [0, 1)");
     if (!(min_distance >= 0.0)) return fail("min_distance must be >= 0");
@@ -70,7 +68,6 @@ struct KltTracker::Impl {
     std::vector<Track> tracks;
     std::vector<int> active;  ///< ids tracked into the last frame
     cv::Mat prev_grey, cur_grey, cur_bgr, cur_depth;
-    cv::Ptr<cv::CLAHE> clahe;
     size_t alive_after_detection = 0;  ///< features tracked right after the last detection
     int frame = -1;
 
@@ -269,17 +266,6 @@ void KltTracker::add_frame(const RgbdFrame& frame) {
     ++s.stats.frames;
     cv::Mat grey;  // a new buffer: cvtColor into cur_grey would overwrite prev_grey's data
     cv::cvtColor(frame.rgb, grey, cv::COLOR_BGR2GRAY);
-    // Contrast-limited adaptive histogram equalisation, as visual odometry front ends do before
-    // Shi-Tomasi and Lucas-Kanade: the shaded side of a lid or the dark wheels of a toy get
-    // corners and trackable gradients next to a brightly lit table.
-    if (s.config.clahe_clip_limit > 0.0) {
-        if (!s.clahe)
-            s.clahe = cv::createCLAHE(s.config.clahe_clip_limit,
-                                      cv::Size(s.config.clahe_tiles, s.config.clahe_tiles));
-        cv::Mat equalised;
-        s.clahe->apply(grey, equalised);
-        grey = equalised;
-    }
     s.prev_grey = s.cur_grey;
     s.cur_grey = grey;
     s.cur_bgr = frame.rgb;

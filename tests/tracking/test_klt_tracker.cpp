@@ -180,6 +180,26 @@ TEST(KltTracker, SurfaceComingIntoViewGetsFeatures) {
     EXPECT_GT(features_inside(tracker, square), 20);
 }
 
+// With motion_boost, the cells where the image changed since the last frame get a larger share:
+// after the right half of the image is replaced, more new features start there than without.
+TEST(KltTracker, MotionBoostPutsMoreFeaturesWhereTheImageChanged) {
+    PinholeCamera cam;
+    const cv::Mat first = random_texture(cam.width, cam.height, 8);
+    cv::Mat second = first.clone();
+    const cv::Rect right(cam.width / 2, 0, cam.width / 2, cam.height);
+    random_texture(right.width, right.height, 9).copyTo(second(right));
+    const auto right_features = [&](double boost) {
+        tracking::KltConfig cfg;
+        cfg.motion_boost = boost;
+        cfg.redetect_interval = 1;
+        tracking::KltTracker t(cam, cfg);
+        t.add_frame(make_frame(0, first));
+        t.add_frame(make_frame(1, second));
+        return features_inside(t, right);
+    };
+    EXPECT_GT(right_features(3.0), right_features(1.0) * 3 / 2);
+}
+
 TEST(KltTracker, RejectsInvalidConfig) {
     tracking::KltConfig cfg;
     cfg.max_forward_backward_error = 0.0;

@@ -31,10 +31,6 @@ struct KltConfig {
     double motion_boost = 1.0;
     double motion_threshold = 25.0;      ///< [grey levels]
     double motion_cell_fraction = 0.02;
-    /// CLAHE on the grey image before detection and tracking (0 = off): contrast clip limit
-    /// and tiles per image side.
-    double clahe_clip_limit = 0.0;
-    int clahe_tiles = 8;
     int window_size = 21;          ///< [px] Lucas-Kanade window
     int pyramid_levels = 3;        ///< covers motions of up to ~ window * 2^levels / 2 pixels
     /// [px] a feature whose backward track misses its start by more than this is dropped: the
