@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 
 #include <random>
 
@@ -201,100 +202,91 @@ TEST(KinematicStructure, BadInputReportsWhy) {
 namespace articulate::kinematics {
 namespace {
 
-// Two drawers on parallel rails, opened one after the other, under Kinect noise: each drawer's
-// motion is prismatic against the static body and also against the other drawer, so only the
-// comparison of each drawer's own evidence (and the tie rule) hangs both from body 0.
-TEST(KinematicStructure, ParallelDrawersBothHangFromTheStaticBody) {
-    const int frames = 60;
-    std::mt19937 rng(5);
-    const Eigen::Vector3d rail = Eigen::Vector3d(0.1, -0.2, -1.0).normalized();
-    std::vector<std::vector<Eigen::Vector3d>> parts{
-        test::patch({-0.8, -0.6, 2.4}, {1.6, 0, 0}, {0, 1.2, 0.1}, 40, rng),   // static
-        test::patch({-0.3, 0.0, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng),  // upper drawer
-        test::patch({-0.3, 0.3, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng)}; // lower drawer
-    FeatureTracks tracks;
-    std::vector<int> labels;
-    for (size_t b = 0; b < parts.size(); ++b)
-        for (size_t i = 0; i < parts[b].size(); ++i) {
-            tracks.add_feature();
-            labels.push_back(static_cast<int>(b));
-        }
-    for (int t = 0; t < frames; ++t) {
-        tracks.add_frame();
-        const double s = static_cast<double>(t) / (frames - 1);
-        const std::vector<Pose, Eigen::aligned_allocator<Pose>> M{
-            Pose::Identity(), test::translation_along(rail, 0.25 * std::min(1.0, 2.0 * s)),
-            test::translation_along(rail, 0.25 * std::max(0.0, 2.0 * s - 1.0))};
-        int f = 0;
-        for (size_t b = 0; b < parts.size(); ++b)
-            for (const auto& x : parts[b]) {
-                TrackObservation& o = tracks.at(f++, t);
-                o.seen = o.has_point = true;
-                o.point = test::kinect_measure(M[b] * x, rng).cast<float>();
-            }
-    }
-    const auto poses = motion::estimate_body_poses(tracks, labels, 3, {});
-    const KinematicsResult r = estimate_kinematics(tracks, labels, poses.T_camera_body, {});
-    ASSERT_TRUE(r.ok) << r.message;
-    for (int child : {1, 2}) {
-        const Joint* j = joint_of(r.model, child);
-        ASSERT_NE(j, nullptr);
-        EXPECT_EQ(j->parent, 0) << "drawer " << child;
-        EXPECT_EQ(j->type, JointType::Prismatic) << "drawer " << child;
-        EXPECT_LT(test::axis_angle_deg(j->axis, rail), 2.0);
-    }
-}
+const Eigen::Vector3d kRail = Eigen::Vector3d(0.1, -0.2, -1.0).normalized();
 
-// The same drawers moving at the same time for a third of the sequence, with tracks that
-// start late or end early: each drawer also moves prismatically along the same rail relative
-// to the other (the motions are parallel), and the pair seen in more frames has the larger
-// total evidence. Compared per observation, with the tie going to the static body, both
-// drawers still hang from body 0.
-TEST(KinematicStructure, OverlappingParallelDrawersHangFromTheStaticBody) {
+/// A cabinet (static body 0) with two drawers on parallel rails along kRail, under Kinect
+/// noise: the drawers' openings [m] at sequence fraction s in [0, 1], and whether drawer
+/// feature i (0-24) is seen at s (the static features always are).
+struct DrawerScene {
+    FeatureTracks tracks;
+    std::vector<int> labels;
+};
+
+template <class Opening, class Seen>
+DrawerScene drawer_scene(unsigned seed, Opening opening, Seen seen) {
     const int frames = 60;
-    std::mt19937 rng(7);
-    const Eigen::Vector3d rail = Eigen::Vector3d(0.1, -0.2, -1.0).normalized();
-    std::vector<std::vector<Eigen::Vector3d>> parts{
+    std::mt19937 rng(seed);
+    const std::vector<std::vector<Eigen::Vector3d>> parts{
         test::patch({-0.8, -0.6, 2.4}, {1.6, 0, 0}, {0, 1.2, 0.1}, 40, rng),   // static
         test::patch({-0.3, 0.0, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng),  // upper drawer
         test::patch({-0.3, 0.3, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng)}; // lower drawer
-    FeatureTracks tracks;
-    std::vector<int> labels;
+    DrawerScene scene;
     for (size_t b = 0; b < parts.size(); ++b)
         for (size_t i = 0; i < parts[b].size(); ++i) {
-            tracks.add_feature();
-            labels.push_back(static_cast<int>(b));
+            scene.tracks.add_feature();
+            scene.labels.push_back(static_cast<int>(b));
         }
-    const auto ramp = [](double s, double from, double to) {
-        return std::clamp((s - from) / (to - from), 0.0, 1.0);
-    };
     for (int t = 0; t < frames; ++t) {
-        tracks.add_frame();
+        scene.tracks.add_frame();
         const double s = static_cast<double>(t) / (frames - 1);
+        const std::array<double, 2> q = opening(s);
         const std::vector<Pose, Eigen::aligned_allocator<Pose>> M{
-            Pose::Identity(), test::translation_along(rail, 0.25 * ramp(s, 0.0, 0.6)),
-            test::translation_along(rail, 0.22 * ramp(s, 0.3, 1.0))};
+            Pose::Identity(), test::translation_along(kRail, q[0]),
+            test::translation_along(kRail, q[1])};
         int f = 0;
         for (size_t b = 0; b < parts.size(); ++b)
             for (size_t i = 0; i < parts[b].size(); ++i, ++f) {
-                // A third of each drawer's tracks ends at 40 % of the sequence, a third starts
-                // at 60 %.
-                if (b > 0 && ((i % 3 == 1 && s > 0.4) || (i % 3 == 2 && s < 0.6))) continue;
-                TrackObservation& o = tracks.at(f, t);
+                if (b > 0 && !seen(i, s)) continue;
+                TrackObservation& o = scene.tracks.at(f, t);
                 o.seen = o.has_point = true;
                 o.point = test::kinect_measure(M[b] * parts[b][i], rng).cast<float>();
             }
     }
-    const auto poses = motion::estimate_body_poses(tracks, labels, 3, {});
-    const KinematicsResult r = estimate_kinematics(tracks, labels, poses.T_camera_body, {});
+    return scene;
+}
+
+void expect_both_drawers_on_the_cabinet(const DrawerScene& scene) {
+    const auto poses = motion::estimate_body_poses(scene.tracks, scene.labels, 3, {});
+    const KinematicsResult r =
+        estimate_kinematics(scene.tracks, scene.labels, poses.T_camera_body, {});
     ASSERT_TRUE(r.ok) << r.message;
     for (int child : {1, 2}) {
         const Joint* j = joint_of(r.model, child);
         ASSERT_NE(j, nullptr);
         EXPECT_EQ(j->parent, 0) << "drawer " << child;
         EXPECT_EQ(j->type, JointType::Prismatic) << "drawer " << child;
-        EXPECT_LT(test::axis_angle_deg(j->axis, rail), 2.0);
+        EXPECT_LT(test::axis_angle_deg(j->axis, kRail), 2.0);
     }
+}
+
+// Two drawers on parallel rails, opened one after the other: each drawer's motion is prismatic
+// against the static body and also against the other drawer, so only the comparison of each
+// drawer's own evidence (and the tie rule) hangs both from body 0.
+TEST(KinematicStructure, ParallelDrawersBothHangFromTheStaticBody) {
+    expect_both_drawers_on_the_cabinet(drawer_scene(
+        5,
+        [](double s) {
+            return std::array<double, 2>{0.25 * std::min(1.0, 2.0 * s),
+                                         0.25 * std::max(0.0, 2.0 * s - 1.0)};
+        },
+        [](size_t, double) { return true; }));
+}
+
+// The same drawers moving at the same time for a third of the sequence, with tracks that
+// start late or end early (a third of each drawer's tracks ends at 40 % of the sequence, a
+// third starts at 60 %): the partial tracks must not fail the prismatic test (it is applied
+// frame by frame), and the pair seen in more frames must not win by its larger total evidence
+// (edges are compared per observation): both drawers still hang from body 0.
+TEST(KinematicStructure, OverlappingParallelDrawersHangFromTheStaticBody) {
+    const auto ramp = [](double s, double from, double to) {
+        return std::clamp((s - from) / (to - from), 0.0, 1.0);
+    };
+    expect_both_drawers_on_the_cabinet(drawer_scene(
+        7,
+        [&](double s) {
+            return std::array<double, 2>{0.25 * ramp(s, 0.0, 0.6), 0.22 * ramp(s, 0.3, 1.0)};
+        },
+        [](size_t i, double s) { return !((i % 3 == 1 && s > 0.4) || (i % 3 == 2 && s < 0.6)); }));
 }
 
 }  // namespace
