@@ -5,6 +5,7 @@
 
 #include "articulate/io/sequence_writer.hpp"
 #include "common/test_support.hpp"
+#include "common/test_camera.hpp"
 
 namespace articulate {
 namespace {
@@ -14,13 +15,7 @@ using test::run_cli;
 using test::TempDir;
 
 fs::path tiny_sequence(const fs::path& dir, int frames) {
-    PinholeCamera c;
-    c.width = 16;
-    c.height = 12;
-    c.fx = c.fy = 20;
-    c.cx = 7.5;
-    c.cy = 5.5;
-    io::SequenceWriter w(dir, c);
+    io::SequenceWriter w(dir, test::centred_camera(16, 12, 20.0));
     for (int i = 0; i < frames; ++i) {
         RgbdFrame f;
         f.rgb = cv::Mat(12, 16, CV_8UC3, cv::Scalar(1, 2, 3));

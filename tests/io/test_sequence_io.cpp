@@ -13,6 +13,7 @@
 #include "articulate/io/model_io.hpp"
 #include "articulate/io/sequence_writer.hpp"
 #include "common/test_support.hpp"
+#include "common/test_camera.hpp"
 
 namespace articulate {
 namespace {
@@ -20,15 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::TempDir;
 
-PinholeCamera small_camera() {
-    PinholeCamera c;
-    c.width = 32;
-    c.height = 24;
-    c.fx = c.fy = 30.0;
-    c.cx = 15.5;
-    c.cy = 11.5;
-    return c;
-}
+PinholeCamera small_camera() { return test::centred_camera(32, 24, 30.0); }
 
 RgbdFrame make_frame(const PinholeCamera& c, int i) {
     RgbdFrame f;

@@ -142,16 +142,23 @@ TEST(JointFit, RevoluteUnderKinectNoiseWithinTargets) {
     }
 }
 
+/// A drawer pulled 25 cm towards the camera (along the depth, where quantisation is worst):
+/// 30 feature trajectories of 60 frames under Kinect noise.
+const Eigen::Vector3d kDrawerAxis = Eigen::Vector3d(0.1, 0.05, -1.0).normalized();
+
+std::vector<Traj> noisy_drawer(unsigned seed) {
+    std::mt19937 rng(seed);
+    const auto features = test::patch({-0.2, 0.1, 1.9}, {0.4, 0, 0}, {0, 0.12, 0}, 30, rng);
+    Motion m;
+    for (double s : test::linspace(0.0, 0.25, 60))
+        m.push_back(test::translation_along(kDrawerAxis, s));
+    return test::kinect_measure(test::apply_motion(features, m), rng);
+}
+
 TEST(JointFit, PrismaticUnderKinectNoiseWithinTargets) {
-    // A drawer pulled 25 cm towards the camera (along the depth, where quantisation is worst).
-    const Eigen::Vector3d a = Eigen::Vector3d(0.1, 0.05, -1.0).normalized();
+    const Eigen::Vector3d a = kDrawerAxis;
     for (unsigned seed = 1; seed <= 3; ++seed) {
-        std::mt19937 rng(seed);
-        const auto features = test::patch({-0.2, 0.1, 1.9}, {0.4, 0, 0}, {0, 0.12, 0}, 30, rng);
-        Motion m;
-        for (double s : test::linspace(0.0, 0.25, 60)) m.push_back(test::translation_along(a, s));
-        const JointFitResult r =
-            fit_joint(test::kinect_measure(test::apply_motion(features, m), rng), JointFitConfig{});
+        const JointFitResult r = fit_joint(noisy_drawer(seed), JointFitConfig{});
         ASSERT_EQ(r.type, JointType::Prismatic) << seed;
         EXPECT_LT(test::axis_angle_deg(r.axis, a), 2.0) << seed;
         EXPECT_NEAR(r.travel, 0.25, 0.02) << seed;
@@ -162,13 +169,9 @@ TEST(JointFit, PrismaticUnderKinectNoiseWithinTargets) {
 // them is seen in the first half only, a third from the middle on. Their travels differ by
 // half the stroke, yet every point moves by the same displacement in the frames it is seen.
 TEST(JointFit, PrismaticWithPartialTrajectories) {
-    const Eigen::Vector3d a = Eigen::Vector3d(0.1, 0.05, -1.0).normalized();
+    const Eigen::Vector3d a = kDrawerAxis;
     for (unsigned seed = 1; seed <= 3; ++seed) {
-        std::mt19937 rng(seed);
-        const auto features = test::patch({-0.2, 0.1, 1.9}, {0.4, 0, 0}, {0, 0.12, 0}, 30, rng);
-        Motion m;
-        for (double s : test::linspace(0.0, 0.25, 60)) m.push_back(test::translation_along(a, s));
-        std::vector<Traj> trajs = test::kinect_measure(test::apply_motion(features, m), rng);
+        std::vector<Traj> trajs = noisy_drawer(seed);
         const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::nan(""));
         for (size_t i = 0; i < trajs.size(); ++i)
             for (size_t t = 0; t < trajs[i].size(); ++t)

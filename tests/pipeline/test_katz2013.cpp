@@ -8,6 +8,7 @@
 
 #include "articulate/core/error.hpp"
 #include "articulate/pipeline/katz2013.hpp"
+#include "common/test_camera.hpp"
 
 using namespace articulate;
 
@@ -81,15 +82,7 @@ std::vector<RgbdFrame> render(const PinholeCamera& cam, int frames, double trave
     return out;
 }
 
-PinholeCamera small_camera() {
-    PinholeCamera c;
-    c.width = 320;
-    c.height = 240;
-    c.fx = c.fy = 262.5;
-    c.cx = 159.5;
-    c.cy = 119.5;
-    return c;
-}
+PinholeCamera small_camera() { return test::centred_camera(320, 240, 262.5); }
 
 }  // namespace
 

@@ -7,19 +7,12 @@
 
 #include "articulate/sim/renderer.hpp"
 #include "articulate/sim/sensor_model.hpp"
+#include "common/test_camera.hpp"
 
 namespace articulate::sim {
 namespace {
 
-PinholeCamera small_camera() {
-    PinholeCamera c;
-    c.width = 160;
-    c.height = 120;
-    c.fx = c.fy = 131.25;
-    c.cx = 79.5;
-    c.cy = 59.5;
-    return c;
-}
+PinholeCamera small_camera() { return test::centred_camera(160, 120, 131.25); }
 
 Pose at(const Eigen::Vector3d& t, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
     Pose T = Pose::Identity();
