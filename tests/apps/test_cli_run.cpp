@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "articulate/io/frame_source.hpp"
 #include "articulate/io/model_io.hpp"
 #include "articulate/io/sequence_writer.hpp"
@@ -257,4 +259,14 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
 
     r = run_cli({"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), "--epsilon", "-1"});
     EXPECT_EQ(r.exit_code, 2) << r.err;
+    for (const auto& [option, value, named] :
+         {std::tuple{"--detection-grid", "0", "detection_grid"},
+          std::tuple{"--redetect-interval", "-3", "redetect_interval"},
+          std::tuple{"--epsilon-reference-depth", "-2", "epsilon_reference_depth"}}) {
+        r = run_cli({"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), option,
+                     value});
+        EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;
+        EXPECT_NE(r.err.find(named), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(dir / "res"));
+    }
 }
