@@ -90,12 +90,21 @@ Data keyframe_data(std::vector<const Traj*> trajs, const Eigen::Vector3d& centro
     int kept = 0;
     for (bool k : keep) kept += k ? 1 : 0;
     if (kept < config.min_observations) keep.assign(keep.size(), true);  // no motion: keep all
-    for (const Traj* t : d.trajs) {
-        Traj k(t->size(), Eigen::Vector3d::Constant(std::nan("")));
-        for (size_t f = 0; f < t->size(); ++f)
-            if (keep[f]) k[f] = (*t)[f];
-        d.num_obs += count_valid(k);
-        d.key.push_back(std::move(k));
+    d.slot.assign(static_cast<size_t>(d.frames), -1);
+    for (int f = 0; f < d.frames; ++f)
+        if (keep[static_cast<size_t>(f)]) d.slot[static_cast<size_t>(f)] = d.num_keyframes++;
+    d.key.resize(d.trajs.size());
+    for (size_t i = 0; i < d.trajs.size(); ++i) {
+        const Traj& t = *d.trajs[i];
+        detail::KeyTrajectory& k = d.key[i];
+        k.points.reserve(static_cast<size_t>(d.num_keyframes));
+        k.frames.reserve(static_cast<size_t>(d.num_keyframes));
+        for (size_t f = 0; f < t.size(); ++f)
+            if (keep[f] && t[f].allFinite()) {
+                k.points.push_back(t[f]);
+                k.frames.push_back(static_cast<int>(f));
+            }
+        d.num_obs += static_cast<int>(k.points.size());
     }
     return d;
 }

@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <optional>
 #include <random>
+#include <utility>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "articulate/core/se3.hpp"
 #include "articulate/kinematics/circle_fit.hpp"
@@ -12,11 +16,12 @@
 namespace articulate::kinematics::detail {
 
 namespace {
+/// Mean of the (finite) keyframe observations t, or of those the mask selects.
 Eigen::Vector3d mean_of(const Traj& t, const std::vector<bool>* mask = nullptr) {
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
     int n = 0;
     for (size_t k = 0; k < t.size(); ++k)
-        if (t[k].allFinite() && (!mask || (*mask)[k])) {
+        if (!mask || (*mask)[k]) {
             s += t[k];
             ++n;
         }
@@ -33,21 +38,21 @@ Hypothesis rigid_hypothesis(const Data& d, const JointFitConfig& config, const D
     h.log_lik = 0.0;
     int inliers = 0;
     const double thr = config.inlier_threshold;
-    for (const Traj& tk : d.key) {
-        const Traj* t = &tk;
+    std::vector<bool> near;
+    for (const KeyTrajectory& key : d.key) {
+        const Traj& t = key.points;
         // Median-like robust centre: the mean of the points near the plain mean, twice.
-        Eigen::Vector3d c = mean_of(*t);
+        Eigen::Vector3d c = mean_of(t);
         for (int round = 0; round < 2; ++round) {
-            std::vector<bool> near(t->size());
+            near.assign(t.size(), false);
             bool any = false;
-            for (size_t k = 0; k < t->size(); ++k) {
-                near[k] = (*t)[k].allFinite() && ((*t)[k] - c).norm() <= thr;
+            for (size_t k = 0; k < t.size(); ++k) {
+                near[k] = (t[k] - c).norm() <= thr;
                 any = any || near[k];
             }
-            if (any) c = mean_of(*t, &near);
+            if (any) c = mean_of(t, &near);
         }
-        for (const auto& p : *t) {
-            if (!p.allFinite()) continue;
+        for (const auto& p : t) {
             const double e2 = (p - c).squaredNorm();
             inliers += e2 <= thr * thr ? 1 : 0;
             h.log_lik += dens.mix(dens.gauss(3, e2));
@@ -61,26 +66,29 @@ Hypothesis rigid_hypothesis(const Data& d, const JointFitConfig& config, const D
 namespace {
 
 /// Perpendicular residuals of every trajectory against direction a; fills the per-trajectory
-/// perpendicular offsets and axial ranges. Returns the number of inliers.
+/// perpendicular offsets (one per keyframe observation) and axial ranges. Returns the number of
+/// inliers. means[i]: mean_of(d.key[i].points); proj: scratch space. With to_beat >= 0 it
+/// returns early, with at most to_beat, once the remaining trajectories cannot lift the count
+/// above to_beat (RANSAC only asks whether a direction beats the best so far).
 int prismatic_residuals(const Data& d, const Eigen::Vector3d& a, double thr,
                         std::vector<std::vector<double>>* e2_out, std::vector<double>* travel_out,
-                        size_t max_trajs = std::numeric_limits<size_t>::max()) {
+                        const std::vector<Eigen::Vector3d>& means,
+                        std::vector<Eigen::Vector3d>& proj,
+                        size_t max_trajs = std::numeric_limits<size_t>::max(), int to_beat = -1) {
     int inliers = 0;
+    const size_t scored = std::min(d.key.size(), max_trajs);
+    int remaining = 0;  // observations of the trajectories not scored yet
+    for (size_t i = 0; i < scored; ++i) remaining += static_cast<int>(d.key[i].points.size());
     const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - a * a.transpose();
     // This scores every RANSAC direction: the projections P x of a trajectory's observations are
     // taken once and reused by the three passes below (same values, a third of the products).
-    std::vector<Eigen::Vector3d> proj;
-    std::vector<size_t> at;
-    for (size_t i = 0; i < std::min(d.trajs.size(), max_trajs); ++i) {
-        const Traj& t = d.key[i];
-        Eigen::Vector3d offset = P * mean_of(t);
+    for (size_t i = 0; i < scored; ++i) {
+        if (to_beat >= 0 && inliers + remaining <= to_beat) return inliers;
+        const Traj& t = d.key[i].points;
+        remaining -= static_cast<int>(t.size());
+        Eigen::Vector3d offset = P * means[i];
         proj.clear();
-        at.clear();
-        for (size_t k = 0; k < t.size(); ++k)
-            if (t[k].allFinite()) {
-                proj.push_back(P * t[k]);
-                at.push_back(k);
-            }
+        for (const Eigen::Vector3d& x : t) proj.push_back(P * x);
         for (int round = 0; round < 2; ++round) {
             Eigen::Vector3d s = Eigen::Vector3d::Zero();
             int n = 0;
@@ -91,88 +99,153 @@ int prismatic_residuals(const Data& d, const Eigen::Vector3d& a, double thr,
                 }
             if (n > 0) offset = s / n;
         }
-        std::vector<double> e2;
-        if (e2_out) e2.assign(t.size(), std::nan(""));
+        std::vector<double>* e2 = e2_out ? &(*e2_out)[i] : nullptr;
+        if (e2) e2->resize(t.size());
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         for (size_t j = 0; j < proj.size(); ++j) {
             const double e = (proj[j] - offset).squaredNorm();
-            if (e2_out) e2[at[j]] = e;
+            if (e2) (*e2)[j] = e;
             if (e <= thr * thr) {
                 ++inliers;
                 if (travel_out) {
-                    lo = std::min(lo, a.dot(t[at[j]]));
-                    hi = std::max(hi, a.dot(t[at[j]]));
+                    lo = std::min(lo, a.dot(t[j]));
+                    hi = std::max(hi, a.dot(t[j]));
                 }
             }
         }
-        if (e2_out) (*e2_out)[i] = std::move(e2);
         if (travel_out) (*travel_out)[i] = hi >= lo ? hi - lo : 0.0;
     }
     return inliers;
 }
 
+/// How many of v[0..n) lie below x, and how many at or below it.
+std::pair<size_t, size_t> ranks_of(const double* v, size_t n, double x) {
+    size_t below = 0, at_or_below = 0, j = 0;
+#if defined(__SSE2__)
+    // Two values per instruction; the comparison masks (all ones: -1) are subtracted.
+    __m128i lt = _mm_setzero_si128(), le = _mm_setzero_si128();
+    const __m128d xx = _mm_set1_pd(x);
+    for (; j + 2 <= n; j += 2) {
+        const __m128d y = _mm_loadu_pd(v + j);
+        lt = _mm_sub_epi64(lt, _mm_castpd_si128(_mm_cmplt_pd(y, xx)));
+        le = _mm_sub_epi64(le, _mm_castpd_si128(_mm_cmple_pd(y, xx)));
+    }
+    below =
+        static_cast<size_t>(_mm_cvtsi128_si64(lt) + _mm_cvtsi128_si64(_mm_unpackhi_epi64(lt, lt)));
+    at_or_below =
+        static_cast<size_t>(_mm_cvtsi128_si64(le) + _mm_cvtsi128_si64(_mm_unpackhi_epi64(le, le)));
+#endif
+    for (; j < n; ++j) {
+        below += v[j] < x ? 1 : 0;
+        at_or_below += v[j] <= x ? 1 : 0;
+    }
+    return {below, at_or_below};
+}
+
+/// Element size / 2 of the sorted values (v non-empty, no NaN; v may be reordered). Short lists,
+/// the common case, by ranks: x is that element exactly when at most size / 2 values lie below
+/// it and more than size / 2 at or below it. The counts are branch-free, where the comparisons
+/// of a selection algorithm mispredict about every other time.
 double median(std::vector<double>& v) {
-    auto mid = v.begin() + static_cast<long>(v.size() / 2);
+    const size_t m = v.size() / 2;
+    if (v.size() <= 48) {
+        for (const double x : v) {
+            const auto [below, at_or_below] = ranks_of(v.data(), v.size(), x);
+            if (below <= m && m < at_or_below) return x;
+        }
+    }
+    auto mid = v.begin() + static_cast<long>(m);
     std::nth_element(v.begin(), mid, v.end());
     return *mid;
 }
 
 /// Residuals of the axial coordinates s_i(k) = a . p_i(k) against the model s_i(k) = c_i + d(k)
 /// (one offset per trajectory, one displacement per frame) over the observations within thr of
-/// their line; NaN elsewhere, +inf for observations off their line. d starts from the median
-/// frame-to-frame steps, chained, and is refined with c by rounds of Tukey's median polish
-/// (which alone stalls when trajectories cover different parts of the stroke).
+/// their line, +inf for observations off their line; per keyframe observation, like e2. d starts
+/// from the median frame-to-frame steps, chained, and is refined with c by rounds of Tukey's
+/// median polish (which alone stalls when trajectories cover different parts of the stroke).
+/// Frames are counted by keyframe (Data::slot): no other frame holds an observation, so leaving
+/// them out changes nothing.
 std::vector<std::vector<double>> axial_residuals(const Data& d, const Eigen::Vector3d& a,
                                                  const std::vector<std::vector<double>>& e2,
                                                  double thr) {
     const double nan = std::nan("");
-    const size_t n = d.trajs.size(), frames = static_cast<size_t>(d.frames);
-    std::vector<std::vector<double>> s(n, std::vector<double>(frames, nan));
+    const size_t n = d.key.size(), frames = static_cast<size_t>(d.num_keyframes);
+    // The axial coordinates on their lines, per trajectory (increasing frame) and per frame
+    // (increasing trajectory): the loops below visit exactly these, in that order.
+    struct Entry {
+        size_t index;  // frame in `rows`, trajectory in `cols`
+        double s;
+    };
+    std::vector<std::vector<double>> s_obs(n);  // per observation; NaN off its line
+    std::vector<std::vector<Entry>> rows(n);
+    std::vector<size_t> col_start(frames + 1, 0);
+    for (size_t i = 0; i < n; ++i) {
+        const KeyTrajectory& t = d.key[i];
+        s_obs[i].assign(t.points.size(), nan);
+        for (size_t j = 0; j < t.points.size(); ++j)
+            if (e2[i][j] <= thr * thr) {
+                const size_t k = static_cast<size_t>(d.slot[static_cast<size_t>(t.frames[j])]);
+                s_obs[i][j] = a.dot(t.points[j]);
+                rows[i].push_back({k, s_obs[i][j]});
+                ++col_start[k + 1];
+            }
+    }
+    for (size_t k = 0; k < frames; ++k) col_start[k + 1] += col_start[k];
+    std::vector<Entry> cols(col_start[frames]);
+    std::vector<size_t> fill(col_start.begin(), col_start.end() - 1);
     for (size_t i = 0; i < n; ++i)
-        for (size_t k = 0; k < frames; ++k)
-            if (d.key[i][k].allFinite() && e2[i][k] <= thr * thr) s[i][k] = a.dot(d.key[i][k]);
+        for (const Entry& e : rows[i]) cols[fill[e.index]++] = {i, e.s};
+    const auto col = [&](size_t k) {
+        return std::pair{cols.begin() + static_cast<long>(col_start[k]),
+                         cols.begin() + static_cast<long>(col_start[k + 1])};
+    };
+
     std::vector<double> disp(frames, nan), buffer;
+    buffer.reserve(std::max(n, frames));
     std::vector<size_t> last(n, frames);  // each trajectory's previous observed frame
+    std::vector<double> last_s(n, nan);   // its axial coordinate there
     double current = 0.0;
     size_t previous = frames;  // previous frame with a displacement
     for (size_t k = 0; k < frames; ++k) {
+        const auto [begin, end] = col(k);
+        if (begin == end) continue;
         buffer.clear();
-        bool seen = false;
-        for (size_t i = 0; i < n; ++i) {
-            if (!std::isfinite(s[i][k])) continue;
-            seen = true;
-            if (last[i] < frames && last[i] == previous) buffer.push_back(s[i][k] - s[i][last[i]]);
-        }
-        if (!seen) continue;
+        for (auto e = begin; e != end; ++e)
+            if (last[e->index] < frames && last[e->index] == previous)
+                buffer.push_back(e->s - last_s[e->index]);
         if (!buffer.empty()) current += median(buffer);
         disp[k] = current;
         previous = k;
-        for (size_t i = 0; i < n; ++i)
-            if (std::isfinite(s[i][k])) last[i] = k;
+        for (auto e = begin; e != end; ++e) {
+            last[e->index] = k;
+            last_s[e->index] = e->s;
+        }
     }
     std::vector<double> offset(n, 0.0);
     for (int round = 0; round < 3; ++round) {
         for (size_t i = 0; i < n; ++i) {  // the offsets c_i
             buffer.clear();
-            for (size_t k = 0; k < frames; ++k)
-                if (std::isfinite(s[i][k])) buffer.push_back(s[i][k] - disp[k]);
+            for (const Entry& e : rows[i]) buffer.push_back(e.s - disp[e.index]);
             if (!buffer.empty()) offset[i] = median(buffer);
         }
         for (size_t k = 0; k < frames; ++k) {  // the displacements d(k)
             buffer.clear();
-            for (size_t i = 0; i < n; ++i)
-                if (std::isfinite(s[i][k])) buffer.push_back(s[i][k] - offset[i]);
+            const auto [begin, end] = col(k);
+            for (auto e = begin; e != end; ++e) buffer.push_back(e->s - offset[e->index]);
             if (!buffer.empty()) disp[k] = median(buffer);
         }
     }
-    std::vector<std::vector<double>> r(n, std::vector<double>(frames, nan));
-    for (size_t i = 0; i < n; ++i)
-        for (size_t k = 0; k < frames; ++k) {
-            if (std::isfinite(s[i][k]))
-                r[i][k] = s[i][k] - offset[i] - disp[k];
-            else if (d.key[i][k].allFinite())
-                r[i][k] = std::numeric_limits<double>::infinity();
+    std::vector<std::vector<double>> r(n);
+    for (size_t i = 0; i < n; ++i) {
+        const KeyTrajectory& t = d.key[i];
+        r[i].resize(t.points.size());
+        for (size_t j = 0; j < t.points.size(); ++j) {
+            const size_t k = static_cast<size_t>(d.slot[static_cast<size_t>(t.frames[j])]);
+            r[i][j] = std::isfinite(s_obs[i][j]) ? s_obs[i][j] - offset[i] - disp[k]
+                                                 : std::numeric_limits<double>::infinity();
         }
+    }
     return r;
 }
 
@@ -192,16 +265,20 @@ Hypothesis prismatic_hypothesis(const Data& d, const JointFitConfig& config, con
     constexpr size_t kScoringTrajectories = 6;
     int scoring_obs = 0;
     for (size_t i = 0; i < std::min(d.key.size(), kScoringTrajectories); ++i)
-        scoring_obs += count_valid(d.key[i]);
+        scoring_obs += static_cast<int>(d.key[i].points.size());
+    std::vector<Eigen::Vector3d> proj, means;
+    proj.reserve(static_cast<size_t>(d.num_keyframes));
+    for (const KeyTrajectory& t : d.key) means.push_back(mean_of(t.points));
     for (int it = 0; it < needed; ++it) {
-        const Traj& t = d.key[pick_traj(rng)];
-        const Eigen::Vector3d& p = t[static_cast<size_t>(pick_frame(rng))];
-        const Eigen::Vector3d& q = t[static_cast<size_t>(pick_frame(rng))];
-        if (!p.allFinite() || !q.allFinite() || (q - p).norm() < 2.0 * thr) continue;
-        const Eigen::Vector3d a = (q - p).normalized();
+        const KeyTrajectory& t = d.key[pick_traj(rng)];
+        const Eigen::Vector3d* p = observation_at(t, pick_frame(rng));
+        const Eigen::Vector3d* q = observation_at(t, pick_frame(rng));
+        if (!p || !q || (*q - *p).norm() < 2.0 * thr) continue;
+        const Eigen::Vector3d a = (*q - *p).normalized();
         // Hypotheses are scored on a few trajectories (they are spread over the child); the
         // winner is refined and scored on all of them below.
-        const int count = prismatic_residuals(d, a, thr, nullptr, nullptr, kScoringTrajectories);
+        const int count = prismatic_residuals(d, a, thr, nullptr, nullptr, means, proj,
+                                              kScoringTrajectories, best_count);
         if (count > best_count) {
             best_count = count;
             best_a = a;
@@ -215,23 +292,24 @@ Hypothesis prismatic_hypothesis(const Data& d, const JointFitConfig& config, con
     std::vector<std::vector<double>> e2(d.trajs.size());
     std::vector<double> travel(d.trajs.size());
     Eigen::Vector3d a = best_a;
+    std::vector<bool> inlier;
     for (int round = 0; round < 2; ++round) {
-        prismatic_residuals(d, a, thr, &e2, &travel);
+        prismatic_residuals(d, a, thr, &e2, &travel, means, proj);
         Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
         for (size_t i = 0; i < d.trajs.size(); ++i) {
-            const Traj& t = d.key[i];
-            std::vector<bool> in(t.size());
-            for (size_t k = 0; k < t.size(); ++k) in[k] = t[k].allFinite() && e2[i][k] <= thr * thr;
-            const Eigen::Vector3d m = mean_of(t, &in);
+            const Traj& t = d.key[i].points;
+            inlier.resize(t.size());
+            for (size_t k = 0; k < t.size(); ++k) inlier[k] = e2[i][k] <= thr * thr;
+            const Eigen::Vector3d m = mean_of(t, &inlier);
             if (!m.allFinite()) continue;
             for (size_t k = 0; k < t.size(); ++k)
-                if (in[k]) S += (t[k] - m) * (t[k] - m).transpose();
+                if (inlier[k]) S += (t[k] - m) * (t[k] - m).transpose();
         }
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
         Eigen::Vector3d next = eig.eigenvectors().col(2).normalized();
         a = next.dot(a) < 0 ? Eigen::Vector3d(-next) : next;
     }
-    prismatic_residuals(d, a, thr, &e2, &travel);
+    prismatic_residuals(d, a, thr, &e2, &travel, means, proj);
     // Katz 2013: the trajectories of a translating body have about equal length. Tracks start
     // and end at different frames (re-detection, occlusion, features leaving the view), so
     // the rule is applied frame by frame: every point moves by the same displacement along
@@ -289,18 +367,16 @@ RelativeMotions relative_motions(const RigidTrajectory* poses) {
 
 /// Axis direction from the relative rotations: the principal direction of their rotation vectors.
 Eigen::Vector3d axis_from_rotations(const RelativeMotions& m) {
+    std::vector<Eigen::Vector3d> rotation_vectors;
+    for (const Eigen::Matrix3d& R : m.R) rotation_vectors.push_back(so3_log(R));
     Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-    for (const Eigen::Matrix3d& R : m.R) {
-        const Eigen::Vector3d w = so3_log(R);
-        S += w * w.transpose();
-    }
+    for (const Eigen::Vector3d& w : rotation_vectors) S += w * w.transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
     Eigen::Vector3d a = eig.eigenvectors().col(2).normalized();
     // Again without the turns of more than 0.05 rad whose rotation axis is more than 10 deg
     // off: failed pose estimates, which the squared rotation vectors weigh heavily.
     S.setZero();
-    for (const Eigen::Matrix3d& R : m.R) {
-        const Eigen::Vector3d w = so3_log(R);
+    for (const Eigen::Vector3d& w : rotation_vectors) {
         const double angle = w.norm();
         if (angle > 0.05 && std::abs(w.dot(a)) < std::cos(10.0 * std::numbers::pi / 180.0) * angle)
             continue;
@@ -323,7 +399,7 @@ std::optional<detail::AxisLine> axis_from_circles(const Data& d, const JointFitC
     cc.refine = config.refine;
     for (size_t i = 0; i < d.trajs.size(); ++i) {
         cc.seed = config.seed + 31 * i;
-        const CircleFitResult r = fit_circle(d.key[i], cc);
+        const CircleFitResult r = fit_circle(d.key[i].points, cc);  // NaN-free: the same fit
         // A circle needs an arc beyond the noise, and a radius a hinge can have (max_radius).
         if (r.ok && r.circle.radius <= config.max_radius &&
             r.circle.radius * r.arc_angle > 2.0 * thr)
@@ -369,7 +445,9 @@ std::optional<detail::AxisLine> axis_from_circles(const Data& d, const JointFitC
         if (n > 0) p = s / n;
     }
     if (!config.refine) return detail::AxisLine{a, p};
-    return detail::refine_coaxial_circles(d.key, {a, p}, config.noise_sigma,
+    std::vector<Traj> points;
+    for (const KeyTrajectory& t : d.key) points.push_back(t.points);
+    return detail::refine_coaxial_circles(points, {a, p}, config.noise_sigma,
                                           config.max_refine_observations, false);
 }
 
@@ -407,26 +485,29 @@ Hypothesis revolute_hypothesis(const Data& d, const JointFitConfig& config, cons
     h.log_lik = 0.0;
     int inliers = 0;
     const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
-    for (const Traj& tk : d.key) {
-        const Traj& t = tk;
-        std::vector<double> rho, hgt, ang;
+    std::vector<double> rho, hgt, in_ang, e2, scratch;
+    const auto median_of = [&scratch](const std::vector<double>& x) {
+        scratch.assign(x.begin(), x.end());
+        return median(scratch);
+    };
+    for (const KeyTrajectory& key : d.key) {
+        const Traj& t = key.points;
+        rho.clear();
+        hgt.clear();
         for (const auto& x : t) {
-            if (!x.allFinite()) continue;
             const Eigen::Vector3d q = x - p;
             rho.push_back((P * q).norm());
             hgt.push_back(a.dot(q));
-            ang.push_back(std::atan2(v.dot(q), u.dot(q)));
         }
-        auto median = [](std::vector<double> x) {
-            std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
-            return x[x.size() / 2];
-        };
-        const double r = median(rho), z = median(hgt);
-        std::vector<double> in_ang;
-        std::vector<double> e2(rho.size());
+        const double r = median_of(rho), z = median_of(hgt);
+        in_ang.clear();
+        e2.resize(rho.size());
         for (size_t k = 0; k < rho.size(); ++k) {
-            e2[k] = std::pow(rho[k] - r, 2) + std::pow(hgt[k] - z, 2);
-            if (e2[k] <= thr * thr) in_ang.push_back(ang[k]);
+            e2[k] = (rho[k] - r) * (rho[k] - r) + (hgt[k] - z) * (hgt[k] - z);
+            if (e2[k] <= thr * thr) {
+                const Eigen::Vector3d q = t[k] - p;
+                in_ang.push_back(std::atan2(v.dot(q), u.dot(q)));
+            }
         }
         // Angle swept by the inliers: 2 pi minus the largest gap between their angles.
         double arc = 0.0;

@@ -2,6 +2,7 @@
 // Private to the kinematics stage: the joint hypotheses that fit_joint compares (Katz et al.,
 // ICRA 2013, Sec. IV-D) and the observation model their likelihoods share (docs/kinematics.md).
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -15,10 +16,19 @@ namespace articulate::kinematics::detail {
 using Traj = std::vector<Eigen::Vector3d>;
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
+/// One trajectory at the keyframes: its valid observations there, in frame order. The models
+/// are fitted on these alone, so they are kept compact rather than as full NaN-padded frames.
+struct KeyTrajectory {
+    Traj points;              ///< valid observations at keyframes
+    std::vector<int> frames;  ///< frames[j]: the frame of points[j], increasing
+};
+
 /// The trajectories taking part, and the child's centroid at its first observations.
 struct Data {
     std::vector<const Traj*> trajs;  ///< full trajectories: joint values are tracked in every frame
-    std::vector<Traj> key;           ///< the same at the keyframes only (others NaN): model fitting
+    std::vector<KeyTrajectory> key;  ///< the same at the keyframes only: model fitting
+    std::vector<int> slot;           ///< per frame: its index among the keyframes, else -1
+    int num_keyframes = 0;
     int frames = 0;
     int num_obs = 0;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -37,6 +47,13 @@ inline int count_valid(const Traj& t) {
     int n = 0;
     for (const auto& p : t) n += p.allFinite() ? 1 : 0;
     return n;
+}
+
+/// Trajectory t's observation at frame f, or null when f is no keyframe or t was not seen there.
+inline const Eigen::Vector3d* observation_at(const KeyTrajectory& t, int f) {
+    const auto it = std::lower_bound(t.frames.begin(), t.frames.end(), f);
+    return it != t.frames.end() && *it == f ? &t.points[static_cast<size_t>(it - t.frames.begin())]
+                                            : nullptr;
 }
 
 /// Log-densities of the observation model (docs/kinematics.md): Gaussian noise sigma per
@@ -60,6 +77,9 @@ struct Density {
     double mix(double log_p) const {
         const double a = log_inlier_weight + log_p, b = log_outlier;
         const double hi = std::max(a, b);
+        // exp(lo - hi) < 1e-17 leaves 1 unchanged and log(1) is exactly 0: the same value
+        // without the two calls (outliers far off, hypotheses that do not fit at all).
+        if ((hi == a ? b : a) - hi < -40.0) return hi;
         return hi + std::log(hi == a ? 1.0 + std::exp(b - hi) : std::exp(a - hi) + 1.0);
     }
     double sigma, log_workspace, log_inlier_weight, log_outlier;

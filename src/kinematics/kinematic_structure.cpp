@@ -1,7 +1,9 @@
 #include "articulate/kinematics/kinematic_structure.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 
@@ -19,41 +21,76 @@ int first_valid(const RigidTrajectory& T) {
     return -1;
 }
 
+/// Frames as bits: frame t is bit t % 64 of word t / 64.
+struct FrameBits {
+    size_t words = 0;
+    std::vector<uint64_t> bits;  ///< row i: words [i * words, (i + 1) * words)
+    const uint64_t* row(size_t i) const { return bits.data() + i * words; }
+};
+
+/// Per feature, the frames in which it has a finite 3-D point: read from the tracks once per
+/// child body, whichever parents it is paired with.
+FrameBits observed_frames(const FeatureTracks& tracks, const std::vector<int>& features) {
+    FrameBits m;
+    m.words = (static_cast<size_t>(tracks.num_frames()) + 63) / 64;
+    m.bits.assign(features.size() * m.words, 0);
+    for (size_t i = 0; i < features.size(); ++i) {
+        uint64_t* row = m.bits.data() + i * m.words;
+        for (int t = 0; t < tracks.num_frames(); ++t) {
+            const TrackObservation& o = tracks.at(features[i], t);
+            if (o.has_point && o.point.allFinite())
+                row[static_cast<size_t>(t) / 64] |= uint64_t{1} << (static_cast<size_t>(t) % 64);
+        }
+    }
+    return m;
+}
+
 /// fit_joint on the child's feature trajectories in the parent's frame (Katz 2013 Sec. IV-D:
 /// relative motion). fit_joint uses at most max_trajectories of them, chosen by their numbers of
 /// valid frames, and the others only through their first position; so only the chosen ones are
 /// mapped into the parent's frame in every frame (the same result as mapping all of them).
+/// observed: observed_frames of child_features.
 JointFitResult fit_child_in_parent(const FeatureTracks& tracks,
                                    const std::vector<int>& child_features,
+                                   const FrameBits& observed,
                                    const RigidTrajectory& T_camera_parent,
                                    const RigidTrajectory& T_parent_child,
                                    const JointFitConfig& config) {
     const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::nan(""));
     const int frames = tracks.num_frames();
-    std::vector<Pose, Eigen::aligned_allocator<Pose>> T_parent_camera;
-    for (const Pose& T : T_camera_parent.T_camera_body) T_parent_camera.push_back(T.inverse());
-    const auto usable = [&](int f, int t) {
-        const TrackObservation& o = tracks.at(f, t);
-        return o.has_point && T_camera_parent.valid[static_cast<size_t>(t)] && o.point.allFinite();
-    };
-    const auto in_parent = [&](int f, int t) -> Eigen::Vector3d {
-        return T_parent_camera[static_cast<size_t>(t)] * tracks.at(f, t).point.cast<double>();
+    // T_parent_camera in the parent's valid frames, the only ones used.
+    std::vector<Pose, Eigen::aligned_allocator<Pose>> T_parent_camera(static_cast<size_t>(frames));
+    std::vector<uint64_t> parent_valid(observed.words, 0);
+    for (size_t t = 0; t < static_cast<size_t>(frames); ++t)
+        if (T_camera_parent.valid[t]) {
+            T_parent_camera[t] = T_camera_parent.T_camera_body[t].inverse();
+            parent_valid[t / 64] |= uint64_t{1} << (t % 64);
+        }
+    // A child feature is usable in a frame where it has a point and the parent has a pose.
+    const auto usable = [&](size_t i, size_t w) { return observed.row(i)[w] & parent_valid[w]; };
+    const auto in_parent = [&](int f, size_t t) -> Eigen::Vector3d {
+        return T_parent_camera[t] * tracks.at(f, static_cast<int>(t)).point.cast<double>();
     };
     std::vector<int> counts(child_features.size(), 0);
     std::vector<Eigen::Vector3d> first(child_features.size(), nan);
     for (size_t i = 0; i < child_features.size(); ++i)
-        for (int t = 0; t < frames; ++t) {
-            if (!usable(child_features[i], t)) continue;
-            if (counts[i]++ == 0) first[i] = in_parent(child_features[i], t);
+        for (size_t w = 0; w < observed.words; ++w) {
+            const uint64_t u = usable(i, w);
+            if (u && counts[i] == 0)
+                first[i] =
+                    in_parent(child_features[i], 64 * w + static_cast<size_t>(std::countr_zero(u)));
+            counts[i] += std::popcount(u);
         }
     const detail::TrajectoryChoice choice = detail::choose_trajectories(counts, first, config);
     std::vector<Traj> chosen;
     chosen.reserve(choice.indices.size());
     for (size_t i : choice.indices) {
         Traj traj(static_cast<size_t>(frames), nan);
-        for (int t = 0; t < frames; ++t)
-            if (usable(child_features[i], t))
-                traj[static_cast<size_t>(t)] = in_parent(child_features[i], t);
+        for (size_t w = 0; w < observed.words; ++w)
+            for (uint64_t u = usable(i, w); u != 0; u &= u - 1) {
+                const size_t t = 64 * w + static_cast<size_t>(std::countr_zero(u));
+                traj[t] = in_parent(child_features[i], t);
+            }
         chosen.push_back(std::move(traj));
     }
     return detail::fit_joint_chosen(chosen, choice, frames, T_parent_child, config);
@@ -152,12 +189,17 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
     };
     // Joint hypotheses, fitted on demand per ordered (parent, child) pair.
     std::map<std::pair<int, int>, size_t> fitted;
+    std::map<int, FrameBits> observed;  // per child body, computed on demand
     auto fit_pair = [&](int parent, int child) -> const JointFitResult& {
         const auto key = std::make_pair(parent, child);
         if (auto it = fitted.find(key); it != fitted.end()) return result.pairs[it->second];
         const auto& Tp = T_camera_body[static_cast<size_t>(parent)];
         const auto& Tc = T_camera_body[static_cast<size_t>(child)];
-        result.pairs.push_back(fit_child_in_parent(tracks, members[static_cast<size_t>(child)], Tp,
+        const std::vector<int>& features = members[static_cast<size_t>(child)];
+        auto seen = observed.find(child);
+        if (seen == observed.end())
+            seen = observed.emplace(child, observed_frames(tracks, features)).first;
+        result.pairs.push_back(fit_child_in_parent(tracks, features, seen->second, Tp,
                                                    relative_poses(Tp, Tc), config.joint));
         result.pair_ids.push_back(key);
         fitted[key] = result.pairs.size() - 1;
