@@ -44,7 +44,7 @@ void add_run(CLI::App& app, Action& action) {
                     "clustering threshold [m] on pairwise distance change (default 0.02)");
     cmd->add_option("--epsilon-reference-depth", opts->epsilon_reference_depth,
                     "scale the clustering threshold with depth^2: epsilon at this depth [m] "
-                    "(default 0: fixed)");
+                    "(default 2.4; 0: fixed)");
     cmd->add_option("--max-features", opts->max_features, "features tracked at once (default 400)");
     cmd->add_option("--detection-grid", opts->detection_grid,
                     "detect corners per cell of an n x n grid, each with its own threshold "
@@ -57,7 +57,8 @@ void add_run(CLI::App& app, Action& action) {
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,
                     "smallest cluster kept as a body (default 5)");
     cmd->add_option("--smoothing", opts->smoothing_half_window,
-                    "average 3-D points over +-n frames before clustering (default 4)");
+                    "smooth 3-D points over +-n frames (local line) before clustering "
+                    "(default 4)");
     cmd->add_option("--max-violation-fraction", opts->max_violation_fraction,
                     "share of cluster members a feature may disagree with (default 0.1; "
                     "0 = Katz 2013's every-member rule)");
@@ -127,7 +128,7 @@ void add_eval(CLI::App& app, Action& action) {
                     "(default 0.02)");
     cmd->add_option("--epsilon-reference-depth", opts->epsilon_reference_depth,
                     "separation: scale the threshold with depth^2, epsilon at this depth [m] "
-                    "(default 0: fixed)");
+                    "(default 2.4; 0: fixed)");
     cmd->add_flag("--keep", opts->keep, "suite: keep the rendered sequences in --work");
     cmd->callback([&action, opts] { action = [opts] { return run_eval(*opts); }; });
 }

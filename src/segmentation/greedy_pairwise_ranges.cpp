@@ -109,7 +109,7 @@ void mirror_upper_triangle(std::vector<T>& a, size_t n) {
     mirror_upper_triangle(out.covisible, n);
 }
 
-/// The moving average of smooth_frame_points, vectorised over the features of a frame: missing
+/// The local line fit of smooth_frame_points, vectorised over the features of a frame: missing
 /// points are replaced by zeros with a zero count, so the window sums are plain additions and
 /// every sum equals the per-feature sum over the frames with a point, in frame order.
 [[gnu::always_inline]] inline void smooth(FramePoints& p, int h) {
@@ -123,13 +123,14 @@ void mirror_upper_triangle(std::vector<T>& a, size_t n) {
         z0[i] = ok ? p.z[i] : 0.0f;
         m0[i] = ok ? 1.0f : 0.0f;
     }
-    std::vector<float> sx(n), sy(n), sz(n), count(n);
+    // Per feature over the window, with w = u - t the frame offset: the sums of 1, w, w^2 over
+    // the frames with a point, and of the point and w times the point.
+    std::vector<float> sx(n), sy(n), sz(n), s0(n), s1(n), s2(n), wx(n), wy(n), wz(n);
     for (int t = 0; t < k; ++t) {
-        std::fill(sx.begin(), sx.end(), 0.0f);
-        std::fill(sy.begin(), sy.end(), 0.0f);
-        std::fill(sz.begin(), sz.end(), 0.0f);
-        std::fill(count.begin(), count.end(), 0.0f);
+        for (auto* v : {&sx, &sy, &sz, &s0, &s1, &s2, &wx, &wy, &wz})
+            std::fill(v->begin(), v->end(), 0.0f);
         for (int u = std::max(0, t - h); u <= std::min(k - 1, t + h); ++u) {
+            const float w = static_cast<float>(u - t), ww = w * w;
             const size_t row = static_cast<size_t>(u) * n;
             const float* __restrict xu = x0.data() + row;
             const float* __restrict yu = y0.data() + row;
@@ -138,20 +139,34 @@ void mirror_upper_triangle(std::vector<T>& a, size_t n) {
             float* __restrict cx = sx.data();
             float* __restrict cy = sy.data();
             float* __restrict cz = sz.data();
-            float* __restrict cn = count.data();
+            float* __restrict c0 = s0.data();
+            float* __restrict c1 = s1.data();
+            float* __restrict c2 = s2.data();
+            float* __restrict dx = wx.data();
+            float* __restrict dy = wy.data();
+            float* __restrict dz = wz.data();
             for (size_t a = 0; a < n; ++a) {
                 cx[a] += xu[a];
                 cy[a] += yu[a];
                 cz[a] += zu[a];
-                cn[a] += mu[a];
+                c0[a] += mu[a];
+                c1[a] += w * mu[a];
+                c2[a] += ww * mu[a];
+                dx[a] += w * xu[a];
+                dy[a] += w * yu[a];
+                dz[a] += w * zu[a];
             }
         }
         const size_t row = static_cast<size_t>(t) * n;
         for (size_t a = 0; a < n; ++a) {
             if (m0[row + a] == 0.0f) continue;
-            p.x[row + a] = sx[a] / count[a];
-            p.y[row + a] = sy[a] / count[a];
-            p.z[row + a] = sz[a] / count[a];
+            // The line x(w) = mean + slope (w - w_mean) through the window's points, at w = 0.
+            const float inv = 1.0f / s0[a], wm = s1[a] * inv;
+            const float sww = s2[a] - s1[a] * wm;  // sum of (w - w_mean)^2
+            const float g = sww > 0.25f ? -wm / sww : 0.0f;
+            p.x[row + a] = sx[a] * inv + g * (wx[a] - sx[a] * wm);
+            p.y[row + a] = sy[a] * inv + g * (wy[a] - sy[a] * wm);
+            p.z[row + a] = sz[a] * inv + g * (wz[a] - sz[a] * wm);
         }
     }
 }

@@ -139,13 +139,17 @@ TEST(CliEval, SuiteExitsNonZeroWhenACaseCannotRun) {
     EXPECT_NE(r.out.find("could not run"), std::string::npos) << r.out;
 }
 
-// The separation study at the depth-scaled threshold separates the bodies at 1.5 m after
-// 1 cm (the fixed 2 cm needs 2.5 cm: BENCHMARK.md); a negative reference depth is refused.
-TEST(CliEval, SeparationStudyWithDepthScaledThreshold) {
-    const auto r = test::run_cli({"eval", "--suite", "separation", "--trials", "2",
-                                  "--epsilon-reference-depth", "2.4"});
+// The target (Katz 2013 Fig. 3): at the default, depth-scaled threshold the bodies at
+// 1.5 m separate after 1 cm of relative translation; Katz's fixed 2 cm needs more than 2 cm (no
+// pair distance changes by more than the translation). Nonsense thresholds are refused.
+TEST(CliEval, SeparationStudyDefaultSeparatesAfterOneCentimetre) {
+    const auto r = test::run_cli({"eval", "--suite", "separation", "--trials", "2"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("| 0.0500 | 2.6 | 1.0 |"), std::string::npos) << r.out;
+    const auto fixed = test::run_cli({"eval", "--suite", "separation", "--trials", "2",
+                                      "--epsilon-reference-depth", "0"});
+    ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
+    EXPECT_NE(fixed.out.find("| 0.0500 | 2.6 | 2.2 |"), std::string::npos) << fixed.out;
     const auto bad = test::run_cli({"eval", "--suite", "separation", "--epsilon", "-0.01"});
     EXPECT_EQ(bad.exit_code, 2);
     EXPECT_NE(bad.err.find("epsilon_motion"), std::string::npos) << bad.err;

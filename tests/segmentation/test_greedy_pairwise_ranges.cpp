@@ -52,3 +52,46 @@ TEST(PairwiseRanges, RigidPairsHaveZeroRangeWithoutNoise) {
 TEST(PairwiseRanges, EmptyInputs) {
     EXPECT_EQ(segmentation::compute_pairwise_ranges(FeatureTracks(), {}).n, 0);
 }
+
+// Oracle: points moving at constant velocity, with a third of the frames missing at random. The
+// local line through any window of them is the motion itself, so smoothing must return every
+// point unchanged (the window's mean would not: it sits at the mean frame of the points it
+// has), leave missing points missing, and on a still noisy point reduce the spread.
+TEST(PairwiseRanges, SmoothingIsExactOnUniformMotionWithGaps) {
+    const std::vector<SceneBody> bodies{
+        {12, {0, 0, 1.5}, 0.5, [](int t) { return translation({0.006 * t, -0.002 * t, 0.01 * t}); }}};
+    const RigidScene s = make_rigid_scene(bodies, 40, 0.0, 0.33, 3);
+    std::vector<int> all;
+    for (int f = 0; f < s.tracks.num_features(); ++f) all.push_back(f);
+    const segmentation::FramePoints raw = segmentation::frame_points(s.tracks, all);
+    for (int h : {1, 2, 4}) {
+        segmentation::FramePoints p = raw;
+        segmentation::smooth_frame_points(p, h);
+        for (size_t e = 0; e < raw.x.size(); ++e) {
+            if (std::isnan(raw.x[e])) {
+                EXPECT_TRUE(std::isnan(p.x[e]) && std::isnan(p.y[e]) && std::isnan(p.z[e]));
+                continue;
+            }
+            EXPECT_NEAR(p.x[e], raw.x[e], 1e-5) << "entry " << e << ", h " << h;
+            EXPECT_NEAR(p.y[e], raw.y[e], 1e-5) << "entry " << e << ", h " << h;
+            EXPECT_NEAR(p.z[e], raw.z[e], 1e-5) << "entry " << e << ", h " << h;
+        }
+    }
+    // A still feature with 5 mm noise: the smoothed points spread about a third as much
+    // (fit of up to 9 points; more at the ends, where the line is extrapolated).
+    const RigidScene still = make_rigid_scene(
+        {{1, {0, 0, 1.5}, 0.1, [](int) { return Eigen::Isometry3d::Identity(); }}}, 400, 0.005,
+        0.0, 5);
+    segmentation::FramePoints p = segmentation::frame_points(still.tracks, {0});
+    const auto spread = [](const std::vector<float>& v) {
+        double m = 0, q = 0;
+        for (size_t t = 10; t + 10 < v.size(); ++t) m += v[t];
+        m /= static_cast<double>(v.size() - 20);
+        for (size_t t = 10; t + 10 < v.size(); ++t) q += (v[t] - m) * (v[t] - m);
+        return std::sqrt(q / static_cast<double>(v.size() - 20));
+    };
+    const double before = spread(p.x);
+    segmentation::smooth_frame_points(p, 4);
+    EXPECT_GT(before, 0.004);
+    EXPECT_LT(spread(p.x), 0.45 * before);
+}

@@ -37,6 +37,7 @@ TEST(GreedyRigid, PaperConditionRecoversThreeBodiesExactlyWithKinectLikeNoise) {
     cfg.smoothing_half_window = 0;
     cfg.merge_clusters = false;
     cfg.min_cluster_fraction = 0.0;
+    cfg.epsilon_reference_depth = 0.0;
     const auto r = segmentation::segment_greedy(s.tracks, cfg);
     ASSERT_TRUE(r.ok) << r.message;
     EXPECT_EQ(r.num_bodies, 3);
@@ -128,6 +129,25 @@ TEST(GreedyRigid, MovingCameraTakesTheLargestClusterAsBackground) {
     EXPECT_EQ(r.labels[0], 0);
 }
 
+TEST(GreedyRigid, MovingCameraWithGapsKeepsEveryBodyWhole) {
+    // The same scene without noise and with 10 % of the observations missing: each feature's
+    // smoothing window then holds other frames than its neighbour's. Smoothed by the window's
+    // mean, features of one body would sit at different times and the moving camera would split
+    // its background (it did); the local line is exact on this motion.
+    const int frames = 40;
+    const auto cam = [](int t) { return rotation_about({0, 0, 0}, {0, 1, 0}, 0.004 * t) *
+                                        translation({0.003 * t, 0, 0}); };
+    std::vector<SceneBody> bodies{
+        {100, {0, 0, 1.8}, 1.0, cam},
+        {40, {-0.3, 0.2, 1.2}, 0.25, [=](int t) { return cam(t) * translation({0, 0, -0.004 * t}); }}};
+    const RigidScene s = make_rigid_scene(bodies, frames, 0.0, 0.1, 4);
+    const auto r = segmentation::segment_greedy(s.tracks, segmentation::GreedyConfig{});
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.num_bodies, 2) << r.message;
+    EXPECT_EQ(r.num_dropped, 0) << r.message;
+    EXPECT_TRUE(same_partition(r.labels, s.truth));
+}
+
 TEST(GreedyRigid, SeparationNeedsRelativeMotionAboveEpsilon) {
     // Two boxes side by side along x; the second slides along x by `travel`. Pair distances
     // along the motion change by up to `travel`, so the bodies separate once travel > epsilon.
@@ -137,8 +157,10 @@ TEST(GreedyRigid, SeparationNeedsRelativeMotionAboveEpsilon) {
             {60, {0.2, 0, 1.2}, 0.2,
              [=](int t) { return translation({travel * t / 29.0, 0, 0}); }}};
         const RigidScene s = make_rigid_scene(bodies, 30, 0.0, 0.0, 6);
-        const auto r = segmentation::segment_greedy(s.tracks, segmentation::GreedyConfig{});
-        EXPECT_EQ(r.num_bodies, travel > 0.02 ? 2 : 1) << "travel " << travel;
+        segmentation::GreedyConfig fixed;  // Katz's one threshold, the same at every depth
+        fixed.epsilon_reference_depth = 0.0;
+        const auto r = segmentation::segment_greedy(s.tracks, fixed);
+        EXPECT_EQ(r.num_bodies, travel > fixed.epsilon_motion ? 2 : 1) << "travel " << travel;
     }
 }
 
@@ -154,7 +176,9 @@ TEST(GreedyRigid, DepthScaledThresholdSeparatesNearBodiesSooner) {
             {60, {0.2, 0, 1.2}, 0.2,
              [=](int t) { return translation({travel * t / 29.0, 0, 0}); }}};
         const RigidScene s = make_rigid_scene(bodies, 30, 0.0, 0.0, 6);
-        const auto fixed = segmentation::segment_greedy(s.tracks, segmentation::GreedyConfig{});
+        segmentation::GreedyConfig fixed_config;
+        fixed_config.epsilon_reference_depth = 0.0;
+        const auto fixed = segmentation::segment_greedy(s.tracks, fixed_config);
         const auto r = segmentation::segment_greedy(s.tracks, scaled);
         EXPECT_EQ(fixed.num_bodies, 1) << "travel " << travel;
         EXPECT_EQ(r.num_bodies, travel > scaled.epsilon_min ? 2 : 1) << "travel " << travel;
@@ -184,3 +208,4 @@ TEST(GreedyRigid, ValidatesConfig) {
     EXPECT_NE(why.find("epsilon"), std::string::npos);
     EXPECT_THROW(segmentation::segment_greedy(FeatureTracks(), c), std::invalid_argument);
 }
+

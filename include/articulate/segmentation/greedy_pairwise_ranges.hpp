@@ -44,9 +44,14 @@ struct FramePoints {
 /// The listed features' points (indices into tracks); feature a of the result is features[a].
 FramePoints frame_points(const FeatureTracks& tracks, const std::vector<int>& features);
 
-/// Replaces each point by the mean of the feature's points within +-half_window frames (frames
-/// with a point only; a frame without a point stays without one): Katz's ranges on raw Kinect
-/// depth are dominated by its per-frame noise (GreedyConfig::smoothing_half_window).
+/// Replaces each point by the value at its frame of the least-squares line through the
+/// feature's points within +-half_window frames (frames with a point only; a frame without a
+/// point stays without one): Katz's ranges on raw Kinect depth are dominated by its per-frame
+/// noise (GreedyConfig::smoothing_half_window). A line rather than the window's mean, because
+/// the mean sits at the mean frame of the points it averages: with frames missing, or at the
+/// sequence's ends, two features of one moving body would be moved to different times and their
+/// distance would vary with the speed (a moving camera split its background that way). On a
+/// point moving at constant velocity the line is exact; on a still one it is the mean.
 void smooth_frame_points(FramePoints& points, int half_window);
 
 /// Ranges between the listed features (indices into tracks); entry (a, b) refers to

@@ -20,9 +20,8 @@ struct GreedyConfig {
     /// z the median depth of the farther of its two features, and never below epsilon_min:
     /// near bodies separate after less relative motion, far ones are not split by noise.
     /// With 2.4 m (2 cm there, 0.8 cm at 1.5 m) two bodies at 1.5 m separate after 1 cm
-    /// instead of 2.5 cm (docs/eval.md, separation study); off by default because a scene
-    /// seen by a moving camera under isotropic 2 mm noise then splits its background.
-    double epsilon_reference_depth = 0.0;  ///< [m]
+    /// instead of 2.5 cm (docs/eval.md, separation study: the paper's Fig. 3 figure).
+    double epsilon_reference_depth = 2.4;  ///< [m]
     double epsilon_min = 0.008;            ///< [m]
     int min_cluster_size = 5;        ///< smaller clusters are dropped (label -1)
     /// ... and so are clusters with fewer than this share of the usable features: with
@@ -37,11 +36,12 @@ struct GreedyConfig {
     /// static camera). When fewer than min_cluster_size do, or when false, the camera is taken
     /// to move and the largest cluster becomes the background.
     bool static_camera = true;
-    /// [frames] each 3-D point is replaced by the mean of its points within +-this many frames
-    /// before the ranges are taken. Kinect depth noise is independent per frame and grows as z^2
-    /// (about 7 mm per point at 2.2 m with 1/8 px quantization and 0.05 px disparity noise), so
-    /// the range of a raw pair distance over a sequence exceeds 2 cm at 2 m; averaging 9 frames
-    /// cuts the noise threefold while a hand-driven motion (slow against 30 Hz) is unchanged.
+    /// [frames] each 3-D point is replaced by the local line fit through its points within
+    /// +-this many frames before the ranges are taken (smooth_frame_points). Kinect depth noise
+    /// is independent per frame and grows as z^2 (about 7 mm per point at 2.2 m with 1/8 px
+    /// quantization and 0.05 px disparity noise), so the range of a raw pair distance over a
+    /// sequence exceeds 2 cm at 2 m; fitting 9 frames cuts the noise about threefold while a
+    /// hand-driven motion (smooth against 30 Hz) is unchanged.
     int smoothing_half_window = 4;
     /// Katz 2013 has a feature join a cluster only if it agrees with every member; with real
     /// depth noise one unlucky pair then splits a body. A feature may disagree with at most this
