@@ -102,6 +102,7 @@ Eigen::Vector3d screw_axis_point(const std::vector<Eigen::Matrix3d>& R,
     // |(I - R_t) p - t_t| (how far the axis point moves under M_t) beyond `gate` and beyond
     // three times the median residual.
     const size_t n = R.size();
+    if (n == 0) return near;
     std::vector<bool> use(n, true);
     Eigen::Vector3d p = near;
     for (int round = 0; round < 4; ++round) {

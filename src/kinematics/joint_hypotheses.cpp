@@ -12,6 +12,7 @@
 #include "articulate/core/se3.hpp"
 #include "articulate/kinematics/circle_fit.hpp"
 #include "coaxial_circles.hpp"
+#include "hinge_consensus.hpp"
 
 namespace articulate::kinematics::detail {
 
@@ -365,6 +366,10 @@ RelativeMotions relative_motions(const RigidTrajectory* poses) {
     return m;
 }
 
+/// [rad] Frames turned by less propose no hinge to the consensus: a single frame's screw axis
+/// point is off by its pose error over 2 sin(angle / 2), 2 cm for 3 mm at 0.15 rad.
+constexpr double kHingeHypothesisAngle = 0.15;
+
 /// Axis direction from the relative rotations: the principal direction of their rotation vectors.
 Eigen::Vector3d axis_from_rotations(const RelativeMotions& m) {
     std::vector<Eigen::Vector3d> rotation_vectors;
@@ -467,10 +472,19 @@ Hypothesis revolute_hypothesis(const Data& d, const JointFitConfig& config, cons
     std::optional<detail::AxisLine> axis;
     if (!use_poses && motions.R.size() >= 2) return h;  // a rigid child that did not turn
     if (use_poses) {
-        const Eigen::Vector3d dir = axis_from_rotations(motions);
-        axis =
-            detail::AxisLine{dir, detail::screw_axis_point(motions.R, motions.t, dir, d.centroid,
-                                                           config.inlier_threshold)};
+        // The frames that agree with one hinge, then the screw axis of those alone.
+        const std::vector<bool> agree = detail::hinge_consensus(
+            motions.R, motions.t, d.centroid, config.inlier_threshold, kHingeHypothesisAngle);
+        RelativeMotions kept;
+        for (size_t k = 0; k < motions.R.size(); ++k)
+            if (agree[k]) {
+                kept.R.push_back(motions.R[k]);
+                kept.t.push_back(motions.t[k]);
+            }
+        if (kept.R.size() < 2) kept = motions;  // no hinge that two frames agree on
+        const Eigen::Vector3d dir = axis_from_rotations(kept);
+        axis = detail::AxisLine{dir, detail::screw_axis_point(kept.R, kept.t, dir, d.centroid,
+                                                              config.inlier_threshold)};
     } else {
         axis = axis_from_circles(d, config);
     }

@@ -232,6 +232,34 @@ TEST(JointFit, FailedPoseFramesDoNotMoveTheAxis) {
     EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 0.005);
 }
 
+// The door of the simulator seen edge-on: from frame 36 of 60 its features have slid and the
+// pose estimates are stuck, one wrong pose after another (20 deg instead of 55-63 deg, the hinge
+// point moved by 40 cm: the failure measured on the simulated door). These frames agree with
+// each other, so trimming residuals from the all-frames fit keeps them; the consensus over the
+// frames must leave them out and find the hinge of the other 36.
+TEST(JointFit, ARunOfStuckPoseFramesDoesNotMoveTheAxis) {
+    const Eigen::Vector3d a(0.0, 1.0, 0.0), p(-0.3, 0.0, 2.0);
+    std::mt19937 rng(5);
+    const auto features = test::patch({-0.28, -0.4, 2.0}, {0.6, 0, 0}, {0, 0.8, 0}, 30, rng);
+    const auto angles = test::linspace(0.0, 63.0 * kDeg, 60);
+    Motion m;
+    RigidTrajectory poses;
+    for (size_t k = 0; k < angles.size(); ++k) {
+        m.push_back(test::rotation_about(a, p, angles[k]));
+        Pose T = m.back();
+        if (k >= 36) {  // stuck
+            T = test::rotation_about(a, p, (20.0 + 0.2 * static_cast<double>(k - 36)) * kDeg);
+            T.translation() += Eigen::Vector3d(0.35, 0.0, -0.2);
+        }
+        poses.push_back(T);
+    }
+    const JointFitResult r =
+        fit_joint(test::kinect_measure(test::apply_motion(features, m), rng), poses, JointFitConfig{});
+    ASSERT_EQ(r.type, JointType::Revolute);
+    EXPECT_LT(test::axis_angle_deg(r.axis, a), 1.0);
+    EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 0.005);
+}
+
 TEST(JointFit, FreeMotionIsDisconnected) {
     std::mt19937 rng(12);
     std::normal_distribution<double> n(0.0, 1.0);
