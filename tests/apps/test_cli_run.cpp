@@ -8,6 +8,7 @@
 #include <memory>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <tuple>
 
@@ -95,39 +96,35 @@ TEST(CliRun, DoorIsOneRevoluteJointWithinBounds) {
                 m.bodies.size(), est->child, m.body(est->child)->num_features, angle, position,
                 r.out.c_str());
     EXPECT_LT(angle, 2.0);
-    // The axis lies along the hinge, not across the door (0.8 m wide); the 1 cm target is
-    // DISABLED_DoorAxisPositionWithinOneCentimetre.
+    // The axis lies along the hinge, not across the door (0.8 m wide); the 1 cm target, as eval
+    // scores it: DoorIsOneBodyWithTheHingeWithinOneCentimetre.
     EXPECT_LT(position, 0.2);
     EXPECT_GE(m.bodies.size(), 2u);
 }
 
-// The target for revolute axes on simulated scenes: the hinge within 1 cm (at the door's
-// centroid), from the door's largest cluster. Not met reliably yet: over the seeds 1-4 of the
-// door scene the error ranges from 2 mm to 8 cm, because the door's pose estimates fail for
-// some frames once it is seen edge-on.
-TEST(CliRun, DISABLED_DoorAxisPositionWithinOneCentimetre) {
-    Scene& door = simulated("door");
-    TempDir out;
-    const auto r = run_cli({"run", door.seq.string(), "--out", (out / "res").string(),
-                            "--overlay-every", "0"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const KinematicModel m = io::read_model_json(out / "res" / "model.json");
-    const Joint& gt = door.truth.joints.at(0);
-    const Joint* est = largest_child_joint(m, JointType::Revolute);
-    ASSERT_NE(est, nullptr);
-    const Eigen::Vector3d centroid = door.truth.body(gt.child)->trajectory.T_camera_body[0].translation();
-    EXPECT_LT(line_distance_at(gt, *est, centroid), 0.01);
-}
-
-// Not met yet: the door, seen edge-on half-way, loses its early features and its later ones
-// form further clusters (4 bodies instead of 2).
-TEST(CliRun, DISABLED_DoorIsOneBody) {
+// The target for revolute axes on simulated scenes: the hinge within 1 cm, as `articulate eval`
+// scores it (docs/eval.md: at the true axis point nearest the centroid of the door's features,
+// bodies matched by feature overlap with the rendered labels). And the door stays one body
+// although it is seen edge-on half-way and loses its early features.
+TEST(CliRun, DoorIsOneBodyWithTheHingeWithinOneCentimetre) {
     Scene& door = simulated("door");
     TempDir out;
     const auto r = run_cli({"run", door.seq.string(), "--out", (out / "res").string(),
                             "--overlay-every", "0"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(io::read_model_json(out / "res" / "model.json").bodies.size(), 2u);
+    const auto e = run_cli({"eval", (out / "res").string(), door.seq.string(), "--json",
+                            (out / "eval.json").string()});
+    ASSERT_EQ(e.exit_code, 0) << e.err;
+    const nlohmann::json j = nlohmann::json::parse(test::read_text(out / "eval.json"));
+    ASSERT_EQ(j["joints"].size(), 1u) << e.out;
+    const nlohmann::json& joint = j["joints"][0];
+    ASSERT_EQ(joint["estimated_type"], "revolute") << e.out;
+    std::printf("door: axis angle error %.3f deg, axis position error %.4f m (eval)\n",
+                joint["axis_angle_error_deg"].get<double>(),
+                joint["axis_position_error_m"].get<double>());
+    EXPECT_LT(joint["axis_angle_error_deg"].get<double>(), 2.0);
+    EXPECT_LT(joint["axis_position_error_m"].get<double>(), 0.01);
 }
 
 TEST(CliRun, DrawersArePrismaticAlongTheTrueAxis) {
