@@ -52,6 +52,9 @@ void add_run(CLI::App& app, Action& action) {
     cmd->add_option("--redetect-interval", opts->redetect_interval,
                     "also detect new corners every n frames (default 3; 0: only when features "
                     "are lost)");
+    cmd->add_option("--trim-before-loss", opts->trim_before_loss,
+                    "observations dropped before a feature fails the forward-backward check "
+                    "(default 4; 0: none)");
     cmd->add_option("--keyframe-interval", opts->keyframe_interval,
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,

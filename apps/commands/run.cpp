@@ -39,6 +39,7 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.max_features) c.klt.max_features = c.sift.klt.max_features = *o.max_features;
     if (o.detection_grid) c.klt.detection_grid = c.sift.klt.detection_grid = *o.detection_grid;
     if (o.redetect_interval) c.klt.redetect_interval = *o.redetect_interval;
+    if (o.trim_before_loss) c.klt.trim_before_loss = *o.trim_before_loss;
     if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
     if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
     if (o.smoothing_half_window) c.segmentation.smoothing_half_window = *o.smoothing_half_window;
@@ -62,7 +63,8 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
         << " dropped\n";
     const tracking::TrackingStats& t = r.tracking;
     out << "tracking: " << t.features_created << " features started in " << t.redetections
-        << " detections, " << t.lost_forward_backward << " lost (forward-backward), "
+        << " detections, " << t.lost_forward_backward << " lost (forward-backward; "
+        << t.observations_trimmed << " observations before the loss dropped), "
         << t.lost_out_of_image << " left the image, " << t.revived << " revived, "
         << t.observations_without_depth << " observations without depth\n";
     out << "segmentation: " << r.segmentation.message;

@@ -2,6 +2,8 @@
 
 #include <optional>
 
+#include "articulate/core/se3.hpp"
+
 namespace articulate::motion {
 
 namespace {
@@ -27,7 +29,10 @@ void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
                 const BodyPosesConfig& config, int first, bool grow,
                 std::vector<std::optional<Eigen::Vector3d>>& model, RigidTrajectory& traj) {
     RigidFitConfig fit = config.fit;
-    std::vector<Eigen::Vector3d> src, dst;
+    std::vector<Eigen::Vector3d> src, dst, near_src, near_dst;
+    // The valid frames so far, for the constant-velocity prediction of the continuity gate.
+    std::vector<int> valid_frames;
+    if (first >= 0 && traj.valid[static_cast<size_t>(first)]) valid_frames.push_back(first);
     for (int t = first + 1; t < tracks.num_frames(); ++t) {
         src.clear();
         dst.clear();
@@ -38,8 +43,51 @@ void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
             }
         if (static_cast<int>(src.size()) < config.min_points) continue;
         fit.seed = config.fit.seed + static_cast<uint64_t>(t);
-        const RigidFitResult r = fit_rigid(src, dst, fit);
+        RigidFitResult r = fit_rigid(src, dst, fit);
         if (!r.ok) continue;
+        if (config.continuity_angle > 0.0 && !valid_frames.empty()) {
+            // Hand-driven motion changes a pose smoothly at camera rate: a fit far from the
+            // constant-velocity prediction is the consensus of features that slid off the body
+            // or stopped with the background (a door seen edge-on). Then the fit is redone on
+            // the features the prediction explains, and the frame is dropped if that fails too.
+            // The velocity over at least kVelocityBaseline frames: from consecutive noisy poses
+            // it would carry twice their noise into the prediction.
+            constexpr int kVelocityBaseline = 5;
+            const int t1 = valid_frames.back();
+            int t0 = -1;
+            for (auto it = valid_frames.rbegin(); it != valid_frames.rend(); ++it)
+                if (*it < t1) {
+                    t0 = *it;
+                    if (t1 - *it >= kVelocityBaseline) break;
+                }
+            const Pose& T1 = traj.T_camera_body[static_cast<size_t>(t1)];
+            const Pose predicted =
+                t0 >= 0 ? interpolate(traj.T_camera_body[static_cast<size_t>(t0)], T1,
+                                      1.0 + static_cast<double>(t - t1) / (t1 - t0))
+                        : T1;
+            const double gap = t - t1;
+            const auto plausible = [&](const Pose& T) {
+                return rotation_distance(T, predicted) <=
+                           config.continuity_angle + config.continuity_angle_per_frame * gap &&
+                       translation_distance(T, predicted) <=
+                           config.continuity_translation +
+                               config.continuity_translation_per_frame * gap;
+            };
+            if (!plausible(r.T_dst_src)) {
+                near_src.clear();
+                near_dst.clear();
+                const double reach = config.continuity_translation;
+                for (size_t i = 0; i < src.size(); ++i)
+                    if ((predicted * src[i] - dst[i]).norm() <= reach) {
+                        near_src.push_back(src[i]);
+                        near_dst.push_back(dst[i]);
+                    }
+                if (static_cast<int>(near_src.size()) < std::max(config.min_points, 5)) continue;
+                r = fit_rigid(near_src, near_dst, fit);
+                if (!r.ok || !plausible(r.T_dst_src)) continue;
+            }
+        }
+        valid_frames.push_back(t);
         traj.T_camera_body[static_cast<size_t>(t)] = r.T_dst_src;
         traj.valid[static_cast<size_t>(t)] = true;
         if (!grow) continue;
@@ -142,6 +190,11 @@ RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& 
 
 bool BodyPosesConfig::is_valid(std::string* why) const {
     if (!fit.is_valid(why)) return false;
+    if (!(continuity_angle >= 0.0 && continuity_angle_per_frame >= 0.0 &&
+          continuity_translation >= 0.0 && continuity_translation_per_frame >= 0.0)) {
+        if (why) *why = "the continuity gate's angles and translations must be >= 0";
+        return false;
+    }
     if (refine_rounds < 0) {
         if (why) *why = "refine_rounds must be >= 0";
         return false;

@@ -57,6 +57,7 @@ bool KltConfig::is_valid(std::string* why) const {
     if (!(redetect_fraction >= 0.0 && redetect_fraction <= 1.0))
         return fail("redetect_fraction must be in [0, 1]");
     if (border < 0) return fail("border must be >= 0");
+    if (trim_before_loss < 0) return fail("trim_before_loss must be >= 0");
     if (redetect_interval < 0) return fail("redetect_interval must be >= 0");
     return lift.is_valid(why);
 }
@@ -119,7 +120,14 @@ struct KltTracker::Impl {
             const double fb = cv::norm(p0[i] - p0_back[i]);
             if (!st_fwd[i] || !st_bwd[i] || !(fb <= config.max_forward_backward_error)) {
                 ++stats.lost_forward_backward;
-                tracks[static_cast<size_t>(id)].active = false;
+                Track& t = tracks[static_cast<size_t>(id)];
+                t.active = false;
+                // The frames before the failure are where the window drifted; the first
+                // observation stays, so that the feature keeps a last pixel (SIFT revival).
+                for (int k = 0; k < config.trim_before_loss && t.observations.size() > 1; ++k) {
+                    t.observations.pop_back();
+                    ++stats.observations_trimmed;
+                }
                 continue;
             }
             if (!inside(p1[i])) {

@@ -73,6 +73,64 @@ TEST(BodyPoses, RecoversExactMotion) {
     EXPECT_TRUE(r.warnings.empty());
 }
 
+// A door seen edge-on: from frame 20 on, 24 of its 40 features are points of the wall behind
+// it (their windows slid there; they keep the layout they had on the door, so they agree with
+// each other on one rigid motion) while 16 still turn with the door. The slid ones are the
+// majority, so a per-frame RANSAC fit follows them; the continuity gate sees the jump from the
+// constant-velocity prediction and refits on the features the prediction explains. (Features
+// that stall gradually look like a body that stops: no gate can tell.)
+TEST(BodyPoses, ContinuityGateKeepsABodyWhoseFeaturesStopped) {
+    const int frames = 40;
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    FeatureTracks tracks;
+    std::vector<int> labels;
+    std::vector<Eigen::Vector3d> p0;
+    for (int i = 0; i < 40; ++i) {
+        tracks.add_feature();
+        p0.emplace_back(0.1 + 0.6 * u(rng), -0.4 + 0.8 * u(rng), 2.0);  // door, hinge at x = 0
+        labels.push_back(0);
+    }
+    std::vector<Pose, Eigen::aligned_allocator<Pose>> motion;
+    for (int t = 0; t < frames; ++t) {
+        tracks.add_frame();
+        Pose M = Pose::Identity();  // 3 deg per frame about the hinge (x = 0, z = 2, along y)
+        M.linear() = Eigen::AngleAxisd(0.0524 * t, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        M.translation() = Eigen::Vector3d(0, 0, 2.0) - M.linear() * Eigen::Vector3d(0, 0, 2.0);
+        motion.push_back(M);
+        for (int i = 0; i < 40; ++i) {
+            const bool slid = i < 24 && t >= 20;
+            const Eigen::Vector3d p = slid ? Eigen::Vector3d(p0[static_cast<size_t>(i)] +
+                                                             Eigen::Vector3d(0.0, 0.0, 0.4))
+                                           : Eigen::Vector3d(motion[static_cast<size_t>(t)] *
+                                                             p0[static_cast<size_t>(i)]);
+            TrackObservation& o = tracks.at(i, t);
+            o.seen = o.has_point = true;
+            o.point = p.cast<float>();
+        }
+    }
+    const auto worst = [&](const BodyPosesConfig& config) {
+        const BodyPosesResult r = estimate_body_poses(tracks, labels, 1, config);
+        const RigidTrajectory& T = r.T_camera_body.at(0);
+        double err = 0.0;
+        for (int t = 0; t < frames; ++t) {
+            EXPECT_TRUE(T.valid[static_cast<size_t>(t)]) << t;
+            const Pose M = T.T_camera_body[static_cast<size_t>(t)] * T.T_camera_body[0].inverse();
+            err = std::max(err, rotation_distance(M, motion[static_cast<size_t>(t)]));
+        }
+        return err;
+    };
+    EXPECT_LT(worst(BodyPosesConfig{}), 1e-4);
+    BodyPosesConfig ungated;
+    ungated.continuity_angle = 0.0;
+    EXPECT_GT(worst(ungated), 0.3);  // follows the slid features: tens of degrees off
+    BodyPosesConfig bad;
+    bad.continuity_translation = -0.01;
+    std::string why;
+    EXPECT_FALSE(bad.is_valid(&why));
+    EXPECT_NE(why.find("continuity"), std::string::npos);
+}
+
 // A relay of tracks, as on a door turning edge-on: group A is seen in frames 0-19, B in 10-39,
 // C in 30-59, each point with 3 mm Gaussian noise per coordinate. In the single forward pass,
 // B's model points come from one noisy frame and C's from poses that lean on them; refining

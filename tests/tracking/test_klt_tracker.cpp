@@ -208,3 +208,54 @@ TEST(KltTracker, RejectsInvalidConfig) {
     EXPECT_NE(why.find("forward_backward"), std::string::npos);
     EXPECT_THROW(tracking::KltTracker(PinholeCamera{}, cfg), std::invalid_argument);
 }
+
+// Oracle: the same sequence tracked without trimming. A texture shifts by 1.5 px per frame for
+// six frames, then the image changes completely: features failing the forward-backward check
+// there lose their last trim_before_loss observations (one always stays), every other track is
+// unchanged.
+TEST(KltTracker, FeaturesFailingTheCheckLoseTheirLastObservations) {
+    PinholeCamera cam;
+    const cv::Mat tex = random_texture(cam.width + 40, cam.height, 4);
+    const auto run = [&](int trim) {
+        tracking::KltConfig c;
+        c.trim_before_loss = trim;
+        tracking::KltTracker tracker(cam, c);
+        for (int t = 0; t < 6; ++t) {
+            const cv::Rect roi(static_cast<int>(std::lround(1.5 * t)), 0, cam.width, cam.height);
+            tracker.add_frame(make_frame(t, tex(roi).clone()));
+        }
+        tracker.add_frame(make_frame(6, random_texture(cam.width, cam.height, 9)));
+        return std::make_pair(tracker.tracks(), tracker.stats());
+    };
+    const auto [plain, plain_stats] = run(0);
+    const auto [trimmed, stats] = run(3);
+    ASSERT_EQ(plain.num_features(), trimmed.num_features());
+    ASSERT_GT(stats.lost_forward_backward, 0);
+    EXPECT_EQ(plain_stats.observations_trimmed, 0);
+    int trimmed_obs = 0;
+    for (int f = 0; f < plain.num_features(); ++f) {
+        int first = -1, last = -1;
+        for (int t = 0; t < plain.num_frames(); ++t)
+            if (plain.at(f, t).seen) {
+                if (first < 0) first = t;
+                last = t;
+            }
+        const bool lost = last == 5;  // not tracked into the changed frame 6
+        const int keep_until = lost ? std::max(first, last - 3) : last;
+        for (int t = 0; t < plain.num_frames(); ++t) {
+            const bool expected = plain.at(f, t).seen && t <= keep_until;
+            ASSERT_EQ(trimmed.at(f, t).seen, expected) << "feature " << f << ", frame " << t;
+            if (expected) {
+                EXPECT_EQ(trimmed.at(f, t).pixel, plain.at(f, t).pixel);
+            }
+            trimmed_obs += plain.at(f, t).seen && !expected ? 1 : 0;
+        }
+    }
+    EXPECT_EQ(stats.observations_trimmed, trimmed_obs);
+    EXPECT_GT(trimmed_obs, 0);
+    tracking::KltConfig bad;
+    bad.trim_before_loss = -1;
+    std::string why;
+    EXPECT_FALSE(bad.is_valid(&why));
+    EXPECT_NE(why.find("trim_before_loss"), std::string::npos);
+}

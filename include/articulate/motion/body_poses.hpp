@@ -18,6 +18,15 @@ struct BodyPosesConfig {
     /// from those (0 = the single forward pass of Katz 2013). Each round costs one more pass
     /// of rigid fits; it helps where tracks hand over to later ones (a door turning edge-on).
     int refine_rounds = 0;
+    /// Motion continuity gate: a pose more than continuity_angle + continuity_angle_per_frame *
+    /// gap [rad], or continuity_translation + continuity_translation_per_frame * gap [m], from
+    /// the constant-velocity prediction of the last two valid frames (gap: frames since the last
+    /// one) is refit on the features within continuity_translation of the prediction, and
+    /// dropped if that fit is off as well. 0 = no gate (Katz 2013).
+    double continuity_angle = 0.09;                   ///< [rad] about 5 deg
+    double continuity_angle_per_frame = 0.026;        ///< [rad] about 1.5 deg
+    double continuity_translation = 0.03;             ///< [m]
+    double continuity_translation_per_frame = 0.01;   ///< [m]
 
     bool is_valid(std::string* why = nullptr) const;
 };

@@ -36,6 +36,13 @@ struct KltConfig {
     /// [px] a feature whose backward track misses its start by more than this is dropped: the
     /// window slid onto another surface (occlusion, depth edge) or the track diverged.
     double max_forward_backward_error = 1.0;
+    /// [frames] A feature that fails the forward-backward check also loses this many of its
+    /// last observations: the window slides off its surface gradually, each step within the
+    /// check, until the check fails (a door turning edge-on: a third of its features ended
+    /// more than 3 cm off the door in the frames before they were lost, and the greedy
+    /// clustering then dropped them as a whole). Features leaving the image keep theirs.
+    /// 0 = off.
+    int trim_before_loss = 4;
     /// Re-detect new corners when fewer than this share of the features alive after the last
     /// detection are still tracked.
     double redetect_fraction = 0.9;
