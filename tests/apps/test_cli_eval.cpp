@@ -146,8 +146,8 @@ TEST(CliEval, SeparationStudyDefaultSeparatesAfterOneCentimetre) {
     const auto r = test::run_cli({"eval", "--suite", "separation", "--trials", "2"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("| 0.0500 | 2.6 | 1.0 |"), std::string::npos) << r.out;
-    const auto fixed = test::run_cli({"eval", "--suite", "separation", "--trials", "2",
-                                      "--epsilon-reference-depth", "0"});
+    const auto fixed = test::run_cli(
+        {"eval", "--suite", "separation", "--trials", "2", "--epsilon-reference-depth", "0"});
     ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
     EXPECT_NE(fixed.out.find("| 0.0500 | 2.6 | 2.2 |"), std::string::npos) << fixed.out;
     const auto bad = test::run_cli({"eval", "--suite", "separation", "--epsilon", "-0.01"});

@@ -253,8 +253,8 @@ TEST(JointFit, ARunOfStuckPoseFramesDoesNotMoveTheAxis) {
         }
         poses.push_back(T);
     }
-    const JointFitResult r =
-        fit_joint(test::kinect_measure(test::apply_motion(features, m), rng), poses, JointFitConfig{});
+    const JointFitResult r = fit_joint(test::kinect_measure(test::apply_motion(features, m), rng),
+                                       poses, JointFitConfig{});
     ASSERT_EQ(r.type, JointType::Revolute);
     EXPECT_LT(test::axis_angle_deg(r.axis, a), 1.0);
     EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 0.005);

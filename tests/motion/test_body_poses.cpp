@@ -100,10 +100,9 @@ TEST(BodyPoses, ContinuityGateKeepsABodyWhoseFeaturesStopped) {
         motion.push_back(M);
         for (int i = 0; i < 40; ++i) {
             const bool slid = i < 24 && t >= 20;
-            const Eigen::Vector3d p = slid ? Eigen::Vector3d(p0[static_cast<size_t>(i)] +
-                                                             Eigen::Vector3d(0.0, 0.0, 0.4))
-                                           : Eigen::Vector3d(motion[static_cast<size_t>(t)] *
-                                                             p0[static_cast<size_t>(i)]);
+            const Eigen::Vector3d p =
+                slid ? Eigen::Vector3d(p0[static_cast<size_t>(i)] + Eigen::Vector3d(0.0, 0.0, 0.4))
+                     : Eigen::Vector3d(motion[static_cast<size_t>(t)] * p0[static_cast<size_t>(i)]);
             TrackObservation& o = tracks.at(i, t);
             o.seen = o.has_point = true;
             o.point = p.cast<float>();

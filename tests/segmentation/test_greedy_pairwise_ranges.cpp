@@ -58,8 +58,9 @@ TEST(PairwiseRanges, EmptyInputs) {
 // point unchanged (the window's mean would not: it sits at the mean frame of the points it
 // has), leave missing points missing, and on a still noisy point reduce the spread.
 TEST(PairwiseRanges, SmoothingIsExactOnUniformMotionWithGaps) {
-    const std::vector<SceneBody> bodies{
-        {12, {0, 0, 1.5}, 0.5, [](int t) { return translation({0.006 * t, -0.002 * t, 0.01 * t}); }}};
+    const std::vector<SceneBody> bodies{{12, {0, 0, 1.5}, 0.5, [](int t) {
+                                             return translation({0.006 * t, -0.002 * t, 0.01 * t});
+                                         }}};
     const RigidScene s = make_rigid_scene(bodies, 40, 0.0, 0.33, 3);
     std::vector<int> all;
     for (int f = 0; f < s.tracks.num_features(); ++f) all.push_back(f);
@@ -79,9 +80,9 @@ TEST(PairwiseRanges, SmoothingIsExactOnUniformMotionWithGaps) {
     }
     // A still feature with 5 mm noise: the smoothed points spread about a third as much
     // (fit of up to 9 points; more at the ends, where the line is extrapolated).
-    const RigidScene still = make_rigid_scene(
-        {{1, {0, 0, 1.5}, 0.1, [](int) { return Eigen::Isometry3d::Identity(); }}}, 400, 0.005,
-        0.0, 5);
+    const RigidScene still =
+        make_rigid_scene({{1, {0, 0, 1.5}, 0.1, [](int) { return Eigen::Isometry3d::Identity(); }}},
+                         400, 0.005, 0.0, 5);
     segmentation::FramePoints p = segmentation::frame_points(still.tracks, {0});
     const auto spread = [](const std::vector<float>& v) {
         double m = 0, q = 0;

@@ -135,11 +135,13 @@ TEST(GreedyRigid, MovingCameraWithGapsKeepsEveryBodyWhole) {
     // mean, features of one body would sit at different times and the moving camera would split
     // its background (it did); the local line is exact on this motion.
     const int frames = 40;
-    const auto cam = [](int t) { return rotation_about({0, 0, 0}, {0, 1, 0}, 0.004 * t) *
-                                        translation({0.003 * t, 0, 0}); };
-    std::vector<SceneBody> bodies{
-        {100, {0, 0, 1.8}, 1.0, cam},
-        {40, {-0.3, 0.2, 1.2}, 0.25, [=](int t) { return cam(t) * translation({0, 0, -0.004 * t}); }}};
+    const auto cam = [](int t) {
+        return rotation_about({0, 0, 0}, {0, 1, 0}, 0.004 * t) * translation({0.003 * t, 0, 0});
+    };
+    std::vector<SceneBody> bodies{{100, {0, 0, 1.8}, 1.0, cam},
+                                  {40, {-0.3, 0.2, 1.2}, 0.25, [=](int t) {
+                                       return cam(t) * translation({0, 0, -0.004 * t});
+                                   }}};
     const RigidScene s = make_rigid_scene(bodies, frames, 0.0, 0.1, 4);
     const auto r = segmentation::segment_greedy(s.tracks, segmentation::GreedyConfig{});
     ASSERT_TRUE(r.ok);
@@ -208,4 +210,3 @@ TEST(GreedyRigid, ValidatesConfig) {
     EXPECT_NE(why.find("epsilon"), std::string::npos);
     EXPECT_THROW(segmentation::segment_greedy(FeatureTracks(), c), std::invalid_argument);
 }
-

@@ -21,12 +21,13 @@ struct BodyPosesConfig {
     /// Motion continuity gate: a pose more than continuity_angle + continuity_angle_per_frame *
     /// gap [rad], or continuity_translation + continuity_translation_per_frame * gap [m], from
     /// the constant-velocity prediction (velocity between the last valid frame and one at least
-    /// 5 frames before it; gap: frames since the last valid one) is refit on the features within continuity_translation of the prediction, and
-    /// dropped if that fit is off as well. 0 = no gate (Katz 2013).
-    double continuity_angle = 0.09;                   ///< [rad] about 5 deg
-    double continuity_angle_per_frame = 0.026;        ///< [rad] about 1.5 deg
-    double continuity_translation = 0.03;             ///< [m]
-    double continuity_translation_per_frame = 0.01;   ///< [m]
+    /// 5 frames before it; gap: frames since the last valid one) is refit on the features within
+    /// continuity_translation of the prediction, and dropped if that fit is off as well. 0 = no
+    /// gate (Katz 2013).
+    double continuity_angle = 0.09;                  ///< [rad] about 5 deg
+    double continuity_angle_per_frame = 0.026;       ///< [rad] about 1.5 deg
+    double continuity_translation = 0.03;            ///< [m]
+    double continuity_translation_per_frame = 0.01;  ///< [m]
 
     bool is_valid(std::string* why = nullptr) const;
 };
