@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 // On x86 the O(k n^2) loop below (and the smoothing) is compiled twice, for the baseline ISA and
@@ -11,78 +12,73 @@
 // results on any machine.
 #if defined(__GNUC__) && defined(__x86_64__)
 #define ARTICULATE_RANGES_AVX2 1
+#include <immintrin.h>
 #endif
 
 namespace articulate::segmentation {
 
 namespace {
 
-/// Table rows handled per pass: each column point loaded from memory serves this many pairs.
-constexpr size_t kRows = 4;
-/// Columns per pass: the running minima and maxima of kRows x kColumns pairs (16 KB) stay in
-/// the L1 cache while all k frames stream past.
-constexpr size_t kColumns = 512;
+/// W floats as one value (GCC's vector extension): each operation is the same IEEE float
+/// operation lane by lane as on a float, so the results are those of the scalar expressions.
+/// W = 8 in the AVX2 version (one register), 4 in the baseline one (one SSE register).
+template <size_t W>
+struct Lanes {
+    typedef float type __attribute__((vector_size(W * sizeof(float))));
+};
 
-/// Running minimum and maximum over all frames of the squared distance between rows
-/// i0..i0+B-1 and columns [j0, j0 + w); lo and hi hold B strips of kColumns. A missing point is
-/// NaN and so is every squared distance it enters: std::min and std::max keep their first
-/// argument when the comparison with NaN fails, so such pairs change neither, and the loop
-/// needs no mask or branch (it vectorises over the columns). Min and max of the squared
-/// distance suffice: sqrt is monotonic, so d_max - d_min follows exactly from them.
-template <size_t B>
-[[gnu::always_inline]] inline void min_max_tile(const FramePoints& p, size_t i0, size_t j0,
-                                                size_t w, float* __restrict lo,
-                                                float* __restrict hi) {
-    const size_t n = static_cast<size_t>(p.n);
-    for (size_t t = 0; t < static_cast<size_t>(p.k); ++t) {
-        const size_t row = t * n;
-        float xi[B], yi[B], zi[B];
+/// W consecutive features (a group: the columns of a tile) over the frames: entry (t, l) of
+/// coordinate c at c[t * stride + l]. A whole group points into FramePoints itself (stride n);
+/// the last group, when n is not a multiple of W, into a copy padded with NaN (missing points),
+/// so that a tile never reads past the end.
+struct GroupPoints {
+    const float *x, *y, *z;
+    size_t stride;
+};
+
+/// Running minimum and maximum over all k frames of the squared distance between B rows (lanes
+/// r0.. of group `rows`) and the W columns of group `cols`; written once to lo and hi (B x W,
+/// row-major). Register-blocked: the running values stay in registers while the
+/// frames stream past, instead of a load and a store each per frame; each frame costs 3 column
+/// loads and 3 B row broadcasts, and the loop is bound by its arithmetic alone. 4 rows x 8
+/// columns in the AVX2 version (8 of its 16 registers hold the running values), 4 x 4 in the
+/// baseline one (SSE: 8 of 16 registers as well). A missing point is NaN and so is every
+/// squared distance it enters: the selects below are std::min(lo, d2) and std::max(hi, d2),
+/// which keep their first argument when the comparison with NaN fails, so such pairs change
+/// neither, and the loop needs no mask or branch. Min and max of the squared distance suffice:
+/// sqrt is monotonic, so d_max - d_min follows exactly from them.
+template <size_t B, size_t W>
+[[gnu::always_inline]] inline void min_max_tile(GroupPoints rows, size_t r0, GroupPoints cols,
+                                                size_t k, float* __restrict lo_out,
+                                                float* __restrict hi_out) {
+    using V = typename Lanes<W>::type;
+    V lo[B], hi[B];
+    for (size_t r = 0; r < B; ++r) {
+        lo[r] = V{} + std::numeric_limits<float>::infinity();
+        hi[r] = V{} - std::numeric_limits<float>::infinity();
+    }
+    const float* __restrict rx = rows.x + r0;
+    const float* __restrict ry = rows.y + r0;
+    const float* __restrict rz = rows.z + r0;
+    const float* __restrict cx = cols.x;
+    const float* __restrict cy = cols.y;
+    const float* __restrict cz = cols.z;
+    for (size_t t = 0; t < k; ++t) {
+        V x, y, z;
+        std::memcpy(&x, cx + t * cols.stride, sizeof x);
+        std::memcpy(&y, cy + t * cols.stride, sizeof y);
+        std::memcpy(&z, cz + t * cols.stride, sizeof z);
+        const size_t at = t * rows.stride;
+#pragma GCC unroll 4
         for (size_t r = 0; r < B; ++r) {
-            xi[r] = p.x[row + i0 + r];
-            yi[r] = p.y[row + i0 + r];
-            zi[r] = p.z[row + i0 + r];
-        }
-        const float* __restrict xs = p.x.data() + row + j0;
-        const float* __restrict ys = p.y.data() + row + j0;
-        const float* __restrict zs = p.z.data() + row + j0;
-        for (size_t c = 0; c < w; ++c) {
-            const float x = xs[c], y = ys[c], z = zs[c];
-            for (size_t r = 0; r < B; ++r) {
-                const float dx = x - xi[r], dy = y - yi[r], dz = z - zi[r];
-                const float d2 = dx * dx + dy * dy + dz * dz;
-                lo[r * kColumns + c] = std::min(lo[r * kColumns + c], d2);
-                hi[r * kColumns + c] = std::max(hi[r * kColumns + c], d2);
-            }
+            const V dx = x - rx[at + r], dy = y - ry[at + r], dz = z - rz[at + r];
+            const V d2 = dx * dx + dy * dy + dz * dz;
+            lo[r] = d2 < lo[r] ? d2 : lo[r];  // std::min(lo, d2)
+            hi[r] = hi[r] < d2 ? d2 : hi[r];  // std::max(hi, d2)
         }
     }
-}
-
-/// Rows i0..i0+B-1 of the table against the columns after i0 (the upper triangle).
-template <size_t B>
-[[gnu::always_inline]] inline void table_rows(const FramePoints& p, size_t i0, PairwiseRanges& out,
-                                              float* lo, float* hi) {
-    const size_t n = static_cast<size_t>(p.n), words = static_cast<size_t>(p.mask_words);
-    for (size_t j0 = i0 + 1; j0 < n; j0 += kColumns) {
-        const size_t w = std::min(kColumns, n - j0);
-        for (size_t r = 0; r < B; ++r) {
-            std::fill_n(lo + r * kColumns, w, std::numeric_limits<float>::infinity());
-            std::fill_n(hi + r * kColumns, w, -std::numeric_limits<float>::infinity());
-        }
-        min_max_tile<B>(p, i0, j0, w, lo, hi);
-        for (size_t j = j0; j < j0 + w; ++j)
-            for (size_t r = 0; r < B; ++r) {
-                const size_t i = i0 + r;
-                if (j <= i) continue;  // diagonal and lower triangle of the block
-                int count = 0;         // frames with both points: AND of the masks
-                for (size_t q = 0; q < words; ++q)
-                    count += std::popcount(p.seen[i * words + q] & p.seen[j * words + q]);
-                const size_t cj = r * kColumns + (j - j0);
-                const float range = count > 0 ? std::sqrt(hi[cj]) - std::sqrt(lo[cj]) : 0.0f;
-                const auto covisible = static_cast<std::uint16_t>(std::min(count, 65535));
-                out.range[i * n + j] = range;
-                out.covisible[i * n + j] = covisible;
-            }
-    }
+    std::memcpy(lo_out, lo, sizeof lo);
+    std::memcpy(hi_out, hi, sizeof hi);
 }
 
 /// Copies the upper triangle of the n x n table a into the lower one, in square tiles that stay
@@ -97,88 +93,142 @@ void mirror_upper_triangle(std::vector<T>& a, size_t n) {
                     a[j * n + i] = a[i * n + j];
 }
 
-/// The whole table: blocks of kRows rows, then the remaining rows one by one; then its lower
-/// triangle.
+/// The upper triangle of the table, in tiles of B rows by W columns (a block of rows
+/// against its own column group and every later one).
+template <size_t B, size_t W>
 [[gnu::always_inline]] inline void fill_table(const FramePoints& p, PairwiseRanges& out) {
-    std::vector<float> lo(kRows * kColumns), hi(kRows * kColumns);
-    const size_t n = static_cast<size_t>(p.n);
-    size_t i0 = 0;
-    for (; i0 + kRows <= n; i0 += kRows) table_rows<kRows>(p, i0, out, lo.data(), hi.data());
-    for (; i0 < n; ++i0) table_rows<1>(p, i0, out, lo.data(), hi.data());
-    mirror_upper_triangle(out.range, n);
-    mirror_upper_triangle(out.covisible, n);
-}
-
-/// The local line fit of smooth_frame_points, vectorised over the features of a frame: missing
-/// points are replaced by zeros with a zero count, so the window sums are plain additions and
-/// every sum equals the per-feature sum over the frames with a point, in frame order.
-[[gnu::always_inline]] inline void smooth(FramePoints& p, int h) {
-    const size_t n = static_cast<size_t>(p.n);
-    const int k = p.k;
-    std::vector<float> x0(p.x.size()), y0(p.y.size()), z0(p.z.size()), m0(p.x.size());
-    for (size_t i = 0; i < p.x.size(); ++i) {
-        const bool ok = !std::isnan(p.x[i]);
-        x0[i] = ok ? p.x[i] : 0.0f;
-        y0[i] = ok ? p.y[i] : 0.0f;
-        z0[i] = ok ? p.z[i] : 0.0f;
-        m0[i] = ok ? 1.0f : 0.0f;
-    }
-    // Per feature over the window, with w = u - t the frame offset: the sums of 1, w, w^2 over
-    // the frames with a point, and of the point and w times the point.
-    std::vector<float> sx(n), sy(n), sz(n), s0(n), s1(n), s2(n), wx(n), wy(n), wz(n);
-    for (int t = 0; t < k; ++t) {
-        for (auto* v : {&sx, &sy, &sz, &s0, &s1, &s2, &wx, &wy, &wz})
-            std::fill(v->begin(), v->end(), 0.0f);
-        for (int u = std::max(0, t - h); u <= std::min(k - 1, t + h); ++u) {
-            const float w = static_cast<float>(u - t), ww = w * w;
-            const size_t row = static_cast<size_t>(u) * n;
-            const float* __restrict xu = x0.data() + row;
-            const float* __restrict yu = y0.data() + row;
-            const float* __restrict zu = z0.data() + row;
-            const float* __restrict mu = m0.data() + row;
-            float* __restrict cx = sx.data();
-            float* __restrict cy = sy.data();
-            float* __restrict cz = sz.data();
-            float* __restrict c0 = s0.data();
-            float* __restrict c1 = s1.data();
-            float* __restrict c2 = s2.data();
-            float* __restrict dx = wx.data();
-            float* __restrict dy = wy.data();
-            float* __restrict dz = wz.data();
-            for (size_t a = 0; a < n; ++a) {
-                cx[a] += xu[a];
-                cy[a] += yu[a];
-                cz[a] += zu[a];
-                c0[a] += mu[a];
-                c1[a] += w * mu[a];
-                c2[a] += ww * mu[a];
-                dx[a] += w * xu[a];
-                dy[a] += w * yu[a];
-                dz[a] += w * zu[a];
+    static_assert(W % B == 0, "a block of rows lies within one group");
+    const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
+    const size_t words = static_cast<size_t>(p.mask_words);
+    const size_t whole = n / W * W;  // features in whole groups
+    std::vector<float> tail(n > whole ? 3 * k * W : 0, std::numeric_limits<float>::quiet_NaN());
+    for (size_t t = 0; t < k && n > whole; ++t)
+        for (size_t a = whole; a < n; ++a) {
+            tail[t * W + a - whole] = p.x[t * n + a];
+            tail[(k + t) * W + a - whole] = p.y[t * n + a];
+            tail[(2 * k + t) * W + a - whole] = p.z[t * n + a];
+        }
+    const auto group = [&](size_t j0) {
+        if (j0 < whole) return GroupPoints{p.x.data() + j0, p.y.data() + j0, p.z.data() + j0, n};
+        return GroupPoints{tail.data(), tail.data() + k * W, tail.data() + 2 * k * W, W};
+    };
+    float lo[B * W], hi[B * W];
+    for (size_t i0 = 0; i0 < n; i0 += B) {
+        const GroupPoints rows = group(i0 / W * W);
+        for (size_t j0 = i0 / W * W; j0 < n; j0 += W) {
+            min_max_tile<B, W>(rows, i0 % W, group(j0), k, lo, hi);
+            for (size_t r = 0; r < B && i0 + r < n; ++r) {
+                const size_t i = i0 + r;
+                // Columns after the diagonal only (the upper triangle), none past the padding.
+                for (size_t j = std::max(j0, i + 1); j < std::min(j0 + W, n); ++j) {
+                    int count = 0;  // frames with both points: AND of the masks
+                    for (size_t q = 0; q < words; ++q)
+                        count += std::popcount(p.seen[i * words + q] & p.seen[j * words + q]);
+                    const size_t c = r * W + (j - j0);
+                    out.range[i * n + j] = count > 0 ? std::sqrt(hi[c]) - std::sqrt(lo[c]) : 0.0f;
+                    out.covisible[i * n + j] = static_cast<std::uint16_t>(std::min(count, 65535));
+                }
             }
         }
-        const size_t row = static_cast<size_t>(t) * n;
-        for (size_t a = 0; a < n; ++a) {
-            if (m0[row + a] == 0.0f) continue;
-            // The line x(w) = mean + slope (w - w_mean) through the window's points, at w = 0.
-            const float inv = 1.0f / s0[a], wm = s1[a] * inv;
-            const float sww = s2[a] - s1[a] * wm;  // sum of (w - w_mean)^2
-            const float g = sww > 0.25f ? -wm / sww : 0.0f;
-            p.x[row + a] = sx[a] * inv + g * (wx[a] - sx[a] * wm);
-            p.y[row + a] = sy[a] * inv + g * (wy[a] - sy[a] * wm);
-            p.z[row + a] = sz[a] * inv + g * (wz[a] - sz[a] * wm);
-        }
     }
 }
 
-void fill_table_baseline(const FramePoints& p, PairwiseRanges& out) { fill_table(p, out); }
-void smooth_baseline(FramePoints& p, int h) { smooth(p, h); }
+/// The local line fit of smooth_frame_points, vectorised over W features at a time: missing
+/// points are replaced by zeros with a zero count, so the window sums are plain additions and
+/// every sum equals the per-feature sum over the frames with a point, in frame order. The nine
+/// sums of a frame's window stay in registers (W = 8 with AVX2: 9 of its 16; W = 4 with SSE).
+template <size_t W>
+[[gnu::always_inline]] inline void smooth(FramePoints& p, int h) {
+    using V = typename Lanes<W>::type;
+    const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
+    const size_t np = (n + W - 1) / W * W;  // a frame's row, padded to whole vectors
+    std::vector<float> x0(k * np, 0.0f), y0(k * np, 0.0f), z0(k * np, 0.0f), m0(k * np, 0.0f);
+    for (size_t t = 0; t < k; ++t) {
+        const float* __restrict x = p.x.data() + t * n;
+        const float* __restrict y = p.y.data() + t * n;
+        const float* __restrict z = p.z.data() + t * n;
+        float* __restrict xt = x0.data() + t * np;
+        float* __restrict yt = y0.data() + t * np;
+        float* __restrict zt = z0.data() + t * np;
+        float* __restrict mt = m0.data() + t * np;
+        for (size_t a = 0; a < n; ++a) {
+            const bool ok = x[a] == x[a];  // not NaN; a select, so that it vectorises
+            xt[a] = ok ? x[a] : 0.0f;
+            yt[a] = ok ? y[a] : 0.0f;
+            zt[a] = ok ? z[a] : 0.0f;
+            mt[a] = ok ? 1.0f : 0.0f;
+        }
+    }
+    for (size_t a0 = 0; a0 < n; a0 += W)
+        for (int t = 0; t < static_cast<int>(k); ++t) {
+            // Per feature over the window, with w = u - t the frame offset: the sums of 1, w, w^2
+            // over the frames with a point, and of the point and w times the point.
+            V sx{}, sy{}, sz{}, s0{}, s1{}, s2{}, wx{}, wy{}, wz{};
+            for (int u = std::max(0, t - h); u <= std::min(static_cast<int>(k) - 1, t + h); ++u) {
+                const float w = static_cast<float>(u - t), ww = w * w;
+                const size_t at = static_cast<size_t>(u) * np + a0;
+                V xu, yu, zu, mu;
+                std::memcpy(&xu, x0.data() + at, sizeof xu);
+                std::memcpy(&yu, y0.data() + at, sizeof yu);
+                std::memcpy(&zu, z0.data() + at, sizeof zu);
+                std::memcpy(&mu, m0.data() + at, sizeof mu);
+                sx += xu;
+                sy += yu;
+                sz += zu;
+                s0 += mu;
+                s1 += w * mu;
+                s2 += ww * mu;
+                wx += w * xu;
+                wy += w * yu;
+                wz += w * zu;
+            }
+            // The line x(w) = mean + slope (w - w_mean) through the window's points, at w = 0.
+            const V inv = 1.0f / s0, wm = s1 * inv;
+            const V sww = s2 - s1 * wm;  // sum of (w - w_mean)^2
+            const V g = sww > 0.25f ? -wm / sww : V{};
+            const V vx = sx * inv + g * (wx - sx * wm);
+            const V vy = sy * inv + g * (wy - sy * wm);
+            const V vz = sz * inv + g * (wz - sz * wm);
+            // Only points that exist are replaced (a missing one stays NaN).
+            const size_t row = static_cast<size_t>(t) * n + a0;
+            V m, ox, oy, oz;
+            std::memcpy(&m, m0.data() + static_cast<size_t>(t) * np + a0, sizeof m);
+            if (a0 + W <= n) {
+                std::memcpy(&ox, p.x.data() + row, sizeof ox);
+                std::memcpy(&oy, p.y.data() + row, sizeof oy);
+                std::memcpy(&oz, p.z.data() + row, sizeof oz);
+                ox = m != 0.0f ? vx : ox;
+                oy = m != 0.0f ? vy : oy;
+                oz = m != 0.0f ? vz : oz;
+                std::memcpy(p.x.data() + row, &ox, sizeof ox);
+                std::memcpy(p.y.data() + row, &oy, sizeof oy);
+                std::memcpy(p.z.data() + row, &oz, sizeof oz);
+                continue;
+            }
+            for (size_t l = 0; l < n - a0; ++l) {  // the last, partial vector
+                if (m[l] == 0.0f) continue;
+                p.x[row + l] = vx[l];
+                p.y[row + l] = vy[l];
+                p.z[row + l] = vz[l];
+            }
+        }
+}
+
+void fill_table_baseline(const FramePoints& p, PairwiseRanges& out) { fill_table<4, 4>(p, out); }
+void smooth_baseline(FramePoints& p, int h) { smooth<4>(p, h); }
 
 #ifdef ARTICULATE_RANGES_AVX2
+// Both end with the upper halves of the vector registers cleared: GCC does not always insert
+// that here, and the SSE code that runs next (the rigid fits of the body poses, for one) ran
+// twice as slow without it.
 [[gnu::target("avx2,popcnt")]] void fill_table_avx2(const FramePoints& p, PairwiseRanges& out) {
-    fill_table(p, out);
+    fill_table<4, 8>(p, out);
+    _mm256_zeroupper();
 }
-[[gnu::target("avx2,popcnt")]] void smooth_avx2(FramePoints& p, int h) { smooth(p, h); }
+[[gnu::target("avx2,popcnt")]] void smooth_avx2(FramePoints& p, int h) {
+    smooth<8>(p, h);
+    _mm256_zeroupper();
+}
 
 bool has_avx2() {
     static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
@@ -219,12 +269,15 @@ PairwiseRanges compute_pairwise_ranges(const FramePoints& points) {
     out.covisible.assign(nn, 0);
     if (points.n == 0 || points.k == 0) return out;
 #ifdef ARTICULATE_RANGES_AVX2
-    if (has_avx2()) {
+    if (has_avx2())
         fill_table_avx2(points, out);
-        return out;
-    }
-#endif
+    else
+        fill_table_baseline(points, out);
+#else
     fill_table_baseline(points, out);
+#endif
+    mirror_upper_triangle(out.range, static_cast<size_t>(points.n));
+    mirror_upper_triangle(out.covisible, static_cast<size_t>(points.n));
     return out;
 }
 

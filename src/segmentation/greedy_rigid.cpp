@@ -1,7 +1,9 @@
 #include "articulate/segmentation/greedy_rigid.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -23,20 +25,58 @@ std::vector<int> usable_features(const std::vector<int>& num_points, int min_fra
     return out;
 }
 
+/// The points of FramePoints transposed, feature-major (entry a * k + t): the per-feature
+/// passes below then read each trajectory contiguously instead of one cache line per frame.
+struct FeatureMajorPoints {
+    std::vector<float> x, y, z;
+};
+
+FeatureMajorPoints feature_major(const FramePoints& p) {
+    const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
+    FeatureMajorPoints q;
+    q.x.resize(n * k);
+    q.y.resize(n * k);
+    q.z.resize(n * k);
+    constexpr size_t kBlock = 16;  // features per pass: whole cache lines on both sides
+    for (size_t a0 = 0; a0 < n; a0 += kBlock)
+        for (size_t t = 0; t < k; ++t)
+            for (size_t a = a0; a < std::min(n, a0 + kBlock); ++a) {
+                q.x[a * k + t] = p.x[t * n + a];
+                q.y[a * k + t] = p.y[t * n + a];
+                q.z[a * k + t] = p.z[t * n + a];
+            }
+    return q;
+}
+
+/// The smallest float s with sqrt(s) >= epsilon (sqrt rounded to float, as Eigen's norm()), so
+/// that `norm >= epsilon` is decided exactly by `squared norm >= s`, without a sqrt per point:
+/// the rounded sqrt does not decrease with its argument. NaN when no float qualifies.
+float squared_bound(double epsilon) {
+    const auto reaches = [epsilon](float s) {
+        return static_cast<double>(std::sqrt(s)) >= epsilon;
+    };
+    const float inf = std::numeric_limits<float>::infinity();
+    if (std::isnan(epsilon) || !reaches(inf)) return std::numeric_limits<float>::quiet_NaN();
+    float s = epsilon > 0.0 ? static_cast<float>(std::min(epsilon * epsilon, 1e300)) : 0.0f;
+    while (!reaches(s)) s = std::nextafter(s, inf);
+    while (s > 0.0f && reaches(std::nextafter(s, 0.0f))) s = std::nextafter(s, 0.0f);
+    return s;
+}
+
 /// Whether feature a stays within epsilon of where it was first seen: it does not move in the
 /// camera (Katz 2013, Sec. IV-B: the background cluster of a static camera).
-bool is_still(const FramePoints& p, int a, double epsilon) {
-    const size_t n = static_cast<size_t>(p.n);
+bool is_still(const FramePoints& p, const FeatureMajorPoints& q, int a, double epsilon) {
+    const size_t k = static_cast<size_t>(p.k), row = static_cast<size_t>(a) * k;
+    const float bound = squared_bound(epsilon);  // (x - first).norm() >= epsilon
     bool seen = false;
     Eigen::Vector3f first;
-    for (size_t t = 0; t < static_cast<size_t>(p.k); ++t) {
-        const size_t at = t * n + static_cast<size_t>(a);
+    for (size_t t = 0; t < k; ++t) {
         if (!p.has_point(a, static_cast<int>(t))) continue;
-        const Eigen::Vector3f x(p.x[at], p.y[at], p.z[at]);
+        const Eigen::Vector3f x(q.x[row + t], q.y[row + t], q.z[row + t]);
         if (!seen) {
             first = x;
             seen = true;
-        } else if ((x - first).norm() >= epsilon) {
+        } else if ((x - first).squaredNorm() >= bound) {
             return false;
         }
     }
@@ -45,22 +85,47 @@ bool is_still(const FramePoints& p, int a, double epsilon) {
 
 /// Each feature's threshold: epsilon_motion, or with a reference depth the depth-scaled one
 /// at the feature's median depth over its (smoothed) points.
-std::vector<double> feature_thresholds(const FramePoints& p, const GreedyConfig& cfg) {
+std::vector<double> feature_thresholds(const FramePoints& p, const FeatureMajorPoints& q,
+                                       const GreedyConfig& cfg) {
     std::vector<double> eps(static_cast<size_t>(p.n), cfg.epsilon_motion);
     if (!(cfg.epsilon_reference_depth > 0.0)) return eps;
     std::vector<float> z;
     for (int a = 0; a < p.n; ++a) {
         z.clear();
+        const float* za = q.z.data() + static_cast<size_t>(a) * static_cast<size_t>(p.k);
         for (int t = 0; t < p.k; ++t)
-            if (p.has_point(a, t))
-                z.push_back(p.z[static_cast<size_t>(t) * static_cast<size_t>(p.n) +
-                                static_cast<size_t>(a)]);
+            if (p.has_point(a, t)) z.push_back(za[t]);
         if (z.empty()) continue;
         std::nth_element(z.begin(), z.begin() + static_cast<long>(z.size() / 2), z.end());
         const double r = z[z.size() / 2] / cfg.epsilon_reference_depth;
         eps[static_cast<size_t>(a)] = std::max(cfg.epsilon_min, cfg.epsilon_motion * r * r);
     }
     return eps;
+}
+
+/// The points of the listed features (indices into p's features), in that order.
+FramePoints select_features(const FramePoints& p, const std::vector<int>& features) {
+    FramePoints out;
+    out.n = static_cast<int>(features.size());
+    out.k = p.k;
+    out.mask_words = p.mask_words;
+    const size_t n = static_cast<size_t>(p.n), m = features.size(), k = static_cast<size_t>(p.k);
+    const size_t words = static_cast<size_t>(p.mask_words);
+    out.x.resize(k * m);
+    out.y.resize(k * m);
+    out.z.resize(k * m);
+    out.seen.resize(m * words);
+    for (size_t t = 0; t < k; ++t)
+        for (size_t a = 0; a < m; ++a) {
+            const size_t f = static_cast<size_t>(features[a]);
+            out.x[t * m + a] = p.x[t * n + f];
+            out.y[t * m + a] = p.y[t * n + f];
+            out.z[t * m + a] = p.z[t * n + f];
+        }
+    for (size_t a = 0; a < m; ++a)
+        std::copy_n(p.seen.begin() + static_cast<long>(static_cast<size_t>(features[a]) * words),
+                    words, out.seen.begin() + static_cast<long>(a * words));
+    return out;
 }
 
 /// Grows one cluster from `seed` members: repeatedly adds the unassigned feature that agrees
@@ -81,10 +146,18 @@ std::vector<int> grow_cluster(const PairwiseRanges& R, const std::vector<int>& s
     auto add = [&](int m) {
         members.push_back(m);
         member[static_cast<size_t>(m)] = 1;
-        for (int c = 0; c < n; ++c) {
-            if (R.covisible_at(m, c) < cfg.min_covisible_frames) continue;
-            if (R.range_at(m, c) < eps) ++support[static_cast<size_t>(c)];
-            else ++violations[static_cast<size_t>(c)];
+        // Branch-free, so that it vectorises: a pair seen together in enough frames counts as
+        // support or as a violation.
+        const size_t row = static_cast<size_t>(m) * static_cast<size_t>(n);
+        const std::uint16_t* __restrict cov = R.covisible.data() + row;
+        const float* __restrict range = R.range.data() + row;
+        int* __restrict sup = support.data();
+        int* __restrict vio = violations.data();
+        for (size_t c = 0; c < static_cast<size_t>(n); ++c) {
+            const int seen = static_cast<int>(cov[c]) >= cfg.min_covisible_frames ? 1 : 0;
+            const int below = range[c] < eps ? 1 : 0;
+            sup[c] += seen & below;
+            vio[c] += seen & (below ^ 1);
         }
     };
     for (int s : seed) add(s);
@@ -195,10 +268,16 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     SegmentationResult result;
     result.labels.assign(static_cast<size_t>(tracks.num_features()), -1);
 
-    // Step 0: only features with enough 3-D observations take part.
+    // Step 0: only features with enough 3-D observations take part. The tracks are read once,
+    // into the points of all features; their frame masks give the counts.
+    std::vector<int> every(static_cast<size_t>(tracks.num_features()));
+    std::iota(every.begin(), every.end(), 0);
+    FramePoints points = frame_points(tracks, every);
     std::vector<int> num_points(static_cast<size_t>(tracks.num_features()));
-    for (int f = 0; f < tracks.num_features(); ++f)
-        num_points[static_cast<size_t>(f)] = tracks.num_points(f);
+    const size_t words = static_cast<size_t>(points.mask_words);
+    for (size_t f = 0; f < num_points.size(); ++f)
+        for (size_t q = 0; q < words; ++q)
+            num_points[f] += std::popcount(points.seen[f * words + q]);
     const std::vector<int> features = usable_features(num_points, config.min_feature_frames);
     const int n = static_cast<int>(features.size());
     result.num_dropped_few_frames = tracks.num_features() - n;
@@ -209,22 +288,39 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
                          std::to_string(config.min_feature_frames) + " frames";
         return result;
     }
+    if (n < tracks.num_features()) points = select_features(points, features);
 
-    // Step 1: pairwise distance ranges, once (O(k n^2)), on temporally smoothed points.
-    FramePoints points = frame_points(tracks, features);
+    // Step 1: pairwise distance ranges, once (O(k n^2)), on temporally smoothed points. The
+    // features' thresholds and which of them stay still need the points only: they are found
+    // first, so that the transposed copy is gone before the n x n tables are made.
     smooth_frame_points(points, config.smoothing_half_window);
+    std::vector<double> feature_epsilon;
+    std::vector<char> still_feature(static_cast<size_t>(n), 0);
+    {
+        const FeatureMajorPoints by_feature = feature_major(points);
+        feature_epsilon = feature_thresholds(points, by_feature, config);
+        if (config.static_camera)
+            for (int a = 0; a < n; ++a)
+                still_feature[static_cast<size_t>(a)] =
+                    is_still(points, by_feature, a, feature_epsilon[static_cast<size_t>(a)]) ? 1
+                                                                                             : 0;
+    }
     PairwiseRanges R = compute_pairwise_ranges(points);
     // With a depth-dependent threshold, each range is rescaled so that the pair's own threshold
     // maps onto epsilon_motion; every comparison below then stays as in the paper.
-    const std::vector<double> feature_epsilon = feature_thresholds(points, config);
-    if (config.epsilon_reference_depth > 0.0)
-        for (int a = 0; a < n; ++a)
-            for (int b = 0; b < n; ++b) {
-                const double eps = std::max(feature_epsilon[static_cast<size_t>(a)],
-                                            feature_epsilon[static_cast<size_t>(b)]);
-                R.range[static_cast<size_t>(a) * static_cast<size_t>(n) + static_cast<size_t>(b)] *=
-                    static_cast<float>(config.epsilon_motion / eps);
-            }
+    if (config.epsilon_reference_depth > 0.0) {
+        // The pair's factor epsilon_motion / max(eps_a, eps_b), rounded to float, is the
+        // smaller of the two features' own factors: the rounded quotient does not grow with
+        // the divisor.
+        std::vector<float> factor(static_cast<size_t>(n));
+        for (size_t a = 0; a < factor.size(); ++a)
+            factor[a] = static_cast<float>(config.epsilon_motion / feature_epsilon[a]);
+        for (size_t a = 0; a < factor.size(); ++a) {
+            float* __restrict row = R.range.data() + a * factor.size();
+            const float fa = factor[a];
+            for (size_t b = 0; b < factor.size(); ++b) row[b] *= std::min(fa, factor[b]);
+        }
+    }
 
     // Step 2: the background cluster from the features that stay still (static camera).
     std::vector<int> cluster_of(static_cast<size_t>(n), -1);
@@ -232,8 +328,7 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     if (config.static_camera) {
         std::vector<int> still;
         for (int a = 0; a < n; ++a)
-            if (is_still(points, a, feature_epsilon[static_cast<size_t>(a)]))
-                still.push_back(a);
+            if (still_feature[static_cast<size_t>(a)]) still.push_back(a);
         if (static_cast<int>(still.size()) >= config.min_cluster_size) {
             clusters.push_back(grow_cluster(R, still, cluster_of, config));
             for (int m : clusters.back()) cluster_of[static_cast<size_t>(m)] = 0;
