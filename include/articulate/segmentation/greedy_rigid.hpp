@@ -20,7 +20,7 @@ struct GreedyConfig {
     /// z the median depth of the farther of its two features, and never below epsilon_min:
     /// near bodies separate after less relative motion, far ones are not split by noise.
     /// With 2.4 m (2 cm there, 0.8 cm at 1.5 m) two bodies at 1.5 m separate after 1 cm
-    /// instead of 2.5 cm (docs/eval.md, separation study: the paper's Fig. 3 figure).
+    /// instead of 2.2 cm (docs/eval.md, separation study: the paper's Fig. 3 figure).
     double epsilon_reference_depth = 2.4;  ///< [m]
     double epsilon_min = 0.008;            ///< [m]
     int min_cluster_size = 5;        ///< smaller clusters are dropped (label -1)
