@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include "articulate/kinematics/joint_fit.hpp"
@@ -206,30 +207,45 @@ TEST(JointFit, PosesGiveAxisAndValues) {
     expect_values(r.values, angles, 1e-9);
 }
 
-// A door's relative poses with Kinect-noisy features, where the pose estimates of three
-// frames failed (a door seen edge-on: 15 deg short and 8 cm off). The screw axis drops those
-// frames; the plain least-squares axis point would move by centimetres.
-TEST(JointFit, FailedPoseFramesDoNotMoveTheAxis) {
+namespace {
+
+/// fit_joint on a door's Kinect-noisy features turning about a = y through p = (-0.3, 0, 2) by
+/// up to max_angle over `frames` frames, with the relative poses of some frames replaced by
+/// wrong ones: wrong(k, angle_k) gives the pose estimate of frame k, or nothing when it is right.
+template <class Wrong>
+void expect_hinge_despite_wrong_poses(int frames, double max_angle, unsigned seed, Wrong wrong) {
     const Eigen::Vector3d a(0.0, 1.0, 0.0), p(-0.3, 0.0, 2.0);
-    std::mt19937 rng(3);
+    std::mt19937 rng(seed);
     const auto features = test::patch({-0.28, -0.4, 2.0}, {0.6, 0, 0}, {0, 0.8, 0}, 30, rng);
-    const auto angles = test::linspace(0.0, 60.0 * kDeg, 40);
+    const auto angles = test::linspace(0.0, max_angle, frames);
     Motion m;
     RigidTrajectory poses;
     for (size_t k = 0; k < angles.size(); ++k) {
         m.push_back(test::rotation_about(a, p, angles[k]));
-        Pose T = m.back();
-        if (k == 25 || k == 28 || k == 31) {  // failed estimates
-            T = test::rotation_about(a, p, angles[k] - 15.0 * kDeg);
-            T.translation() += Eigen::Vector3d(0.08, 0.0, -0.03);
-        }
-        poses.push_back(T);
+        const std::optional<Pose> w = wrong(k, angles[k]);
+        poses.push_back(w ? *w : m.back());
     }
-    const JointFitResult r =
-        fit_joint(test::kinect_measure(test::apply_motion(features, m), rng), poses, JointFitConfig{});
+    const JointFitResult r = fit_joint(test::kinect_measure(test::apply_motion(features, m), rng),
+                                       poses, JointFitConfig{});
     ASSERT_EQ(r.type, JointType::Revolute);
     EXPECT_LT(test::axis_angle_deg(r.axis, a), 1.0);
     EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 0.005);
+}
+
+}  // namespace
+
+// The pose estimates of three frames failed (a door seen edge-on: 15 deg short and 8 cm off).
+// The screw axis drops those frames; the plain least-squares axis point would move by
+// centimetres.
+TEST(JointFit, FailedPoseFramesDoNotMoveTheAxis) {
+    expect_hinge_despite_wrong_poses(40, 60.0 * kDeg, 3, [](size_t k, double angle) {
+        std::optional<Pose> T;
+        if (k == 25 || k == 28 || k == 31) {
+            T = test::rotation_about({0, 1, 0}, {-0.3, 0, 2}, angle - 15.0 * kDeg);
+            T->translation() += Eigen::Vector3d(0.08, 0.0, -0.03);
+        }
+        return T;
+    });
 }
 
 // The door of the simulator seen edge-on: from frame 36 of 60 its features have slid and the
@@ -238,26 +254,15 @@ TEST(JointFit, FailedPoseFramesDoNotMoveTheAxis) {
 // each other, so trimming residuals from the all-frames fit keeps them; the consensus over the
 // frames must leave them out and find the hinge of the other 36.
 TEST(JointFit, ARunOfStuckPoseFramesDoesNotMoveTheAxis) {
-    const Eigen::Vector3d a(0.0, 1.0, 0.0), p(-0.3, 0.0, 2.0);
-    std::mt19937 rng(5);
-    const auto features = test::patch({-0.28, -0.4, 2.0}, {0.6, 0, 0}, {0, 0.8, 0}, 30, rng);
-    const auto angles = test::linspace(0.0, 63.0 * kDeg, 60);
-    Motion m;
-    RigidTrajectory poses;
-    for (size_t k = 0; k < angles.size(); ++k) {
-        m.push_back(test::rotation_about(a, p, angles[k]));
-        Pose T = m.back();
-        if (k >= 36) {  // stuck
-            T = test::rotation_about(a, p, (20.0 + 0.2 * static_cast<double>(k - 36)) * kDeg);
-            T.translation() += Eigen::Vector3d(0.35, 0.0, -0.2);
+    expect_hinge_despite_wrong_poses(60, 63.0 * kDeg, 5, [](size_t k, double) {
+        std::optional<Pose> T;
+        if (k >= 36) {
+            T = test::rotation_about({0, 1, 0}, {-0.3, 0, 2},
+                                     (20.0 + 0.2 * static_cast<double>(k - 36)) * kDeg);
+            T->translation() += Eigen::Vector3d(0.35, 0.0, -0.2);
         }
-        poses.push_back(T);
-    }
-    const JointFitResult r = fit_joint(test::kinect_measure(test::apply_motion(features, m), rng),
-                                       poses, JointFitConfig{});
-    ASSERT_EQ(r.type, JointType::Revolute);
-    EXPECT_LT(test::axis_angle_deg(r.axis, a), 1.0);
-    EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 0.005);
+        return T;
+    });
 }
 
 TEST(JointFit, FreeMotionIsDisconnected) {
