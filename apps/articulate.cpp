@@ -3,6 +3,8 @@
 #include <exception>
 #include <functional>
 #include <iostream>
+#include <optional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -13,6 +15,19 @@ namespace {
 
 using Action = std::function<int()>;
 using namespace articulate::cli;
+
+/// The greedy clustering's threshold, as `run` and `eval --suite separation` take it.
+void add_clustering_threshold(CLI::App* cmd, std::optional<double>& epsilon,
+                              std::optional<double>& reference_depth, const std::string& prefix) {
+    cmd->add_option("--epsilon", epsilon,
+                    prefix +
+                        "clustering threshold [m] on pairwise distance change "
+                        "(default 0.02)");
+    cmd->add_option("--epsilon-reference-depth", reference_depth,
+                    prefix +
+                        "scale the threshold with depth^2: epsilon at this depth [m] "
+                        "(default 2.4; 0: fixed)");
+}
 
 void add_info(CLI::App& app, Action& action) {
     auto opts = std::make_shared<InfoOptions>();
@@ -40,11 +55,7 @@ void add_run(CLI::App& app, Action& action) {
                     "write an overlay image every n-th frame (0: none)")
         ->capture_default_str();
     cmd->add_option("--max-frames", opts->max_frames, "use at most this many frames (0: all)");
-    cmd->add_option("--epsilon", opts->epsilon_motion,
-                    "clustering threshold [m] on pairwise distance change (default 0.02)");
-    cmd->add_option("--epsilon-reference-depth", opts->epsilon_reference_depth,
-                    "scale the clustering threshold with depth^2: epsilon at this depth [m] "
-                    "(default 2.4; 0: fixed)");
+    add_clustering_threshold(cmd, opts->epsilon_motion, opts->epsilon_reference_depth, "");
     cmd->add_option("--max-features", opts->max_features, "features tracked at once (default 400)");
     cmd->add_option("--detection-grid", opts->detection_grid,
                     "detect corners per cell of an n x n grid, each with its own threshold "
@@ -126,12 +137,7 @@ void add_eval(CLI::App& app, Action& action) {
     cmd->add_option("--mask-frames", opts->mask_frames,
                     "frames whose label images score the pixel masks (default 3)");
     cmd->add_option("--trials", opts->trials, "separation: seeds per noise level (default 5)");
-    cmd->add_option("--epsilon", opts->epsilon,
-                    "separation: clustering threshold [m] on pairwise distance change "
-                    "(default 0.02)");
-    cmd->add_option("--epsilon-reference-depth", opts->epsilon_reference_depth,
-                    "separation: scale the threshold with depth^2, epsilon at this depth [m] "
-                    "(default 2.4; 0: fixed)");
+    add_clustering_threshold(cmd, opts->epsilon, opts->epsilon_reference_depth, "separation: ");
     cmd->add_flag("--keep", opts->keep, "suite: keep the rendered sequences in --work");
     cmd->callback([&action, opts] { action = [opts] { return run_eval(*opts); }; });
 }

@@ -45,10 +45,17 @@ const Joint* largest_child_joint(const KinematicModel& m, JointType type) {
     return best;
 }
 
+/// `articulate run SEQUENCE --out DIR --overlay-every 0`: the default pipeline.
+struct DefaultRun {
+    test::CommandResult cli;
+    fs::path dir;
+};
+
 struct Scene {
     TempDir dir;
     fs::path seq;
     KinematicModel truth;
+    std::unique_ptr<DefaultRun> run;  ///< made on first use by default_run
 };
 
 /// Each scene is simulated once per test binary run.
@@ -63,6 +70,17 @@ Scene& simulated(const std::string& name) {
         s->truth = io::read_model_json(s->seq / "ground_truth.json");
     }
     return *s;
+}
+
+/// The scene's default run, once per test binary run (several tests read the same output).
+const DefaultRun& default_run(Scene& s) {
+    if (!s.run) {
+        s.run = std::make_unique<DefaultRun>();
+        s.run->dir = s.dir / "res";
+        s.run->cli =
+            run_cli({"run", s.seq.string(), "--out", s.run->dir.string(), "--overlay-every", "0"});
+    }
+    return *s.run;
 }
 
 }  // namespace
@@ -108,12 +126,11 @@ TEST(CliRun, DoorIsOneRevoluteJointWithinBounds) {
 // every frame although it is seen edge-on half-way.
 TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
     Scene& door = simulated("door");
+    const DefaultRun& r = default_run(door);
+    ASSERT_EQ(r.cli.exit_code, 0) << r.cli.err;
     TempDir out;
-    const auto r = run_cli({"run", door.seq.string(), "--out", (out / "res").string(),
-                            "--overlay-every", "0"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const auto e = run_cli({"eval", (out / "res").string(), door.seq.string(), "--json",
-                            (out / "eval.json").string()});
+    const auto e = run_cli(
+        {"eval", r.dir.string(), door.seq.string(), "--json", (out / "eval.json").string()});
     ASSERT_EQ(e.exit_code, 0) << e.err;
     const nlohmann::json j = nlohmann::json::parse(test::read_text(out / "eval.json"));
     ASSERT_EQ(j["joints"].size(), 1u) << e.out;
@@ -133,21 +150,18 @@ TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
 // being tracked form a cluster of their own (3 bodies instead of 2).
 TEST(CliRun, DISABLED_DoorIsOneBody) {
     Scene& door = simulated("door");
-    TempDir out;
-    const auto r = run_cli({"run", door.seq.string(), "--out", (out / "res").string(),
-                            "--overlay-every", "0"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(io::read_model_json(out / "res" / "model.json").bodies.size(), 2u);
+    const DefaultRun& r = default_run(door);
+    ASSERT_EQ(r.cli.exit_code, 0) << r.cli.err;
+    EXPECT_EQ(io::read_model_json(r.dir / "model.json").bodies.size(), 2u);
 }
 
 TEST(CliRun, DrawersArePrismaticAlongTheTrueAxis) {
     Scene& drawers = simulated("drawers");
-    TempDir out;
-    const auto r = run_cli({"run", drawers.seq.string(), "--out", (out / "res").string(),
-                            "--overlay-every", "0"});
+    const DefaultRun& run = default_run(drawers);
+    const test::CommandResult& r = run.cli;
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_FALSE(fs::exists(out / "res" / "overlay"));
-    const KinematicModel m = io::read_model_json(out / "res" / "model.json");
+    EXPECT_FALSE(fs::exists(run.dir / "overlay"));
+    const KinematicModel m = io::read_model_json(run.dir / "model.json");
     int prismatic = 0;
     for (const Joint& j : m.joints) {
         if (j.type != JointType::Prismatic) continue;
