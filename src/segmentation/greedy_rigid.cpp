@@ -25,29 +25,6 @@ std::vector<int> usable_features(const std::vector<int>& num_points, int min_fra
     return out;
 }
 
-/// The points of FramePoints transposed, feature-major (entry a * k + t): the per-feature
-/// passes below then read each trajectory contiguously instead of one cache line per frame.
-struct FeatureMajorPoints {
-    std::vector<float> x, y, z;
-};
-
-FeatureMajorPoints feature_major(const FramePoints& p) {
-    const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
-    FeatureMajorPoints q;
-    q.x.resize(n * k);
-    q.y.resize(n * k);
-    q.z.resize(n * k);
-    constexpr size_t kBlock = 16;  // features per pass: whole cache lines on both sides
-    for (size_t a0 = 0; a0 < n; a0 += kBlock)
-        for (size_t t = 0; t < k; ++t)
-            for (size_t a = a0; a < std::min(n, a0 + kBlock); ++a) {
-                q.x[a * k + t] = p.x[t * n + a];
-                q.y[a * k + t] = p.y[t * n + a];
-                q.z[a * k + t] = p.z[t * n + a];
-            }
-    return q;
-}
-
 /// The smallest float s with sqrt(s) >= epsilon (sqrt rounded to float, as Eigen's norm()), so
 /// that `norm >= epsilon` is decided exactly by `squared norm >= s`, without a sqrt per point:
 /// the rounded sqrt does not decrease with its argument. NaN when no float qualifies.
@@ -63,42 +40,59 @@ float squared_bound(double epsilon) {
     return s;
 }
 
-/// Whether feature a stays within epsilon of where it was first seen: it does not move in the
-/// camera (Katz 2013, Sec. IV-B: the background cluster of a static camera).
-bool is_still(const FramePoints& p, const FeatureMajorPoints& q, int a, double epsilon) {
-    const size_t k = static_cast<size_t>(p.k), row = static_cast<size_t>(a) * k;
-    const float bound = squared_bound(epsilon);  // (x - first).norm() >= epsilon
-    bool seen = false;
-    Eigen::Vector3f first;
+/// Which features stay within their epsilon of where they were first seen: they do not move in
+/// the camera (Katz 2013, Sec. IV-B: the background cluster of a static camera). Frame by
+/// frame over all features at once, in FramePoints' own layout (contiguous per frame).
+std::vector<char> still_features(const FramePoints& p, const std::vector<double>& epsilon) {
+    const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
+    std::vector<float> bound(n);  // (x - first).norm() >= epsilon
+    for (size_t a = 0; a < n; ++a) bound[a] = squared_bound(epsilon[a]);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::vector<float> fx(n, nan), fy(n, nan), fz(n, nan);  // first point; NaN: none yet
+    std::vector<int> moved(n, 0);
     for (size_t t = 0; t < k; ++t) {
-        if (!p.has_point(a, static_cast<int>(t))) continue;
-        const Eigen::Vector3f x(q.x[row + t], q.y[row + t], q.z[row + t]);
-        if (!seen) {
-            first = x;
-            seen = true;
-        } else if ((x - first).squaredNorm() >= bound) {
-            return false;
+        const float* __restrict x = p.x.data() + t * n;
+        const float* __restrict y = p.y.data() + t * n;
+        const float* __restrict z = p.z.data() + t * n;
+        // Selects, not branches, so that it vectorises. A missing point, or a feature without a
+        // first point yet, is NaN, and so is d2: the comparison fails and nothing moves.
+        for (size_t a = 0; a < n; ++a) {
+            const float dx = x[a] - fx[a], dy = y[a] - fy[a], dz = z[a] - fz[a];
+            moved[a] |= dx * dx + dy * dy + dz * dz >= bound[a] ? 1 : 0;
+            const bool before = fx[a] == fx[a];  // keeps the first point
+            fx[a] = before ? fx[a] : x[a];
+            fy[a] = before ? fy[a] : y[a];
+            fz[a] = before ? fz[a] : z[a];
         }
     }
-    return seen;
+    std::vector<char> still(n, 0);
+    for (size_t a = 0; a < n; ++a) still[a] = fx[a] == fx[a] && !moved[a] ? 1 : 0;
+    return still;
 }
 
 /// Each feature's threshold: epsilon_motion, or with a reference depth the depth-scaled one
-/// at the feature's median depth over its (smoothed) points.
-std::vector<double> feature_thresholds(const FramePoints& p, const FeatureMajorPoints& q,
-                                       const GreedyConfig& cfg) {
-    std::vector<double> eps(static_cast<size_t>(p.n), cfg.epsilon_motion);
+/// at the feature's mean depth over its (smoothed) points. The mean rather than the median:
+/// it is summed frame by frame over all features at once, where a median needs every
+/// feature's depths gathered and selected (that cost as much as all the clustering after the
+/// ranges); the threshold grows as depth^2, so a few centimetres of depth change it by a few
+/// per cent.
+std::vector<double> feature_thresholds(const FramePoints& p, const GreedyConfig& cfg) {
+    const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
+    std::vector<double> eps(n, cfg.epsilon_motion);
     if (!(cfg.epsilon_reference_depth > 0.0)) return eps;
-    std::vector<float> z;
-    for (int a = 0; a < p.n; ++a) {
-        z.clear();
-        const float* za = q.z.data() + static_cast<size_t>(a) * static_cast<size_t>(p.k);
-        for (int t = 0; t < p.k; ++t)
-            if (p.has_point(a, t)) z.push_back(za[t]);
-        if (z.empty()) continue;
-        std::nth_element(z.begin(), z.begin() + static_cast<long>(z.size() / 2), z.end());
-        const double r = z[z.size() / 2] / cfg.epsilon_reference_depth;
-        eps[static_cast<size_t>(a)] = std::max(cfg.epsilon_min, cfg.epsilon_motion * r * r);
+    std::vector<double> sum(n, 0.0), count(n, 0.0);
+    for (size_t t = 0; t < k; ++t) {
+        const float* z = p.z.data() + t * n;
+        for (size_t a = 0; a < n; ++a) {
+            const bool ok = z[a] == z[a];  // not NaN; a select, so that it vectorises
+            sum[a] += ok ? static_cast<double>(z[a]) : 0.0;
+            count[a] += ok ? 1.0 : 0.0;
+        }
+    }
+    for (size_t a = 0; a < n; ++a) {
+        if (count[a] == 0.0) continue;
+        const double r = sum[a] / count[a] / cfg.epsilon_reference_depth;
+        eps[a] = std::max(cfg.epsilon_min, cfg.epsilon_motion * r * r);
     }
     return eps;
 }
@@ -290,21 +284,13 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     }
     if (n < tracks.num_features()) points = select_features(points, features);
 
-    // Step 1: pairwise distance ranges, once (O(k n^2)), on temporally smoothed points. The
-    // features' thresholds and which of them stay still need the points only: they are found
-    // first, so that the transposed copy is gone before the n x n tables are made.
+    // Step 1: pairwise distance ranges, once (O(k n^2)), on temporally smoothed points; and the
+    // features' thresholds and which of them stay still, on the same points.
     smooth_frame_points(points, config.smoothing_half_window);
-    std::vector<double> feature_epsilon;
-    std::vector<char> still_feature(static_cast<size_t>(n), 0);
-    {
-        const FeatureMajorPoints by_feature = feature_major(points);
-        feature_epsilon = feature_thresholds(points, by_feature, config);
-        if (config.static_camera)
-            for (int a = 0; a < n; ++a)
-                still_feature[static_cast<size_t>(a)] =
-                    is_still(points, by_feature, a, feature_epsilon[static_cast<size_t>(a)]) ? 1
-                                                                                             : 0;
-    }
+    const std::vector<double> feature_epsilon = feature_thresholds(points, config);
+    const std::vector<char> still_feature = config.static_camera
+                                                ? still_features(points, feature_epsilon)
+                                                : std::vector<char>(static_cast<size_t>(n), 0);
     PairwiseRanges R = compute_pairwise_ranges(points);
     // With a depth-dependent threshold, each range is rescaled so that the pair's own threshold
     // maps onto epsilon_motion; every comparison below then stays as in the paper.

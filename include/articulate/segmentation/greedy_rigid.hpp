@@ -17,7 +17,7 @@ struct GreedyConfig {
     double epsilon_motion = 0.02;
     /// Depth-dependent threshold (0 = Katz's fixed epsilon_motion). The Kinect's depth step
     /// grows as z^2, so a pair's threshold is epsilon_motion * (z / epsilon_reference_depth)^2,
-    /// z the median depth of the farther of its two features, and never below epsilon_min:
+    /// z the mean depth of the farther of its two features, and never below epsilon_min:
     /// near bodies separate after less relative motion, far ones are not split by noise.
     /// With 2.4 m (2 cm there, 0.8 cm at 1.5 m) two bodies at 1.5 m separate after 1 cm
     /// instead of 2.2 cm (docs/eval.md, separation study: the paper's Fig. 3 figure).
