@@ -1,5 +1,6 @@
 #include "articulate/motion/rigid_fit.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -11,6 +12,40 @@ namespace articulate::motion {
 namespace {
 
 using Points = std::vector<Eigen::Vector3d>;
+
+/// The rotation R maximising tr(R^T sigma) (Umeyama 1991, Eqs. 39-40: U S V^T from the SVD
+/// sigma = U D V^T, S flipping the last column when det(U) det(V) < 0). Computed from the
+/// closed-form eigen decomposition of sigma^T sigma = V D^2 V^T
+/// (Eigen::SelfAdjointEigenSolver::computeDirect, a fraction of the time of Eigen::JacobiSVD,
+/// which took a third of the body poses' time): with v1, v2 the eigenvectors of the two largest
+/// eigenvalues and u_i = sigma v_i / |sigma v_i|, R = [u2 u1 u2 x u1] [v2 v1 v2 x v1]^T, which
+/// is U S V^T whatever the signs of the singular vectors. Falls back to JacobiSVD when the two
+/// largest singular values are not well apart from zero (points close to a line: ill-posed
+/// either way, but then the same as Eigen's).
+Eigen::Matrix3d best_rotation(const Eigen::Matrix3d& sigma) {
+    const double scale = sigma.cwiseAbs().maxCoeff();
+    if (scale > 0.0 && std::isfinite(scale)) {
+        const Eigen::Matrix3d m = sigma / scale;
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+        eig.computeDirect(m.transpose() * m);  // eigenvalues in increasing order
+        const Eigen::Vector3d d = eig.eigenvalues();
+        if (eig.info() == Eigen::Success && d(1) > 1e-12 * d(2)) {
+            const Eigen::Vector3d v2 = eig.eigenvectors().col(2);
+            const Eigen::Vector3d v1 = eig.eigenvectors().col(1);
+            const Eigen::Vector3d u2 = (m * v2).normalized();
+            Eigen::Vector3d u1 = m * v1;
+            u1 = (u1 - u1.dot(u2) * u2).normalized();  // orthogonal up to rounding: make it so
+            Eigen::Matrix3d U, V;
+            U << u2, u1, u2.cross(u1);
+            V << v2, v1, v2.cross(v1);
+            return U * V.transpose();
+        }
+    }
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Vector3d S = Eigen::Vector3d::Ones();  // Eq. (39): a rotation, never a reflection
+    if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) S(2) = -1;
+    return svd.matrixU() * S.asDiagonal() * svd.matrixV().transpose();  // Eq. (40)
+}
 
 /// Kabsch/Umeyama least squares over the selected correspondences (Umeyama 1991, Eqs. 34-40,
 /// no scaling): the steps of Eigen::umeyama, on fixed-size sums over the points instead of
@@ -29,11 +64,8 @@ Pose umeyama_fit(const Points& src, const Points& dst, const std::vector<int>& i
         sigma.noalias() += (dst[static_cast<size_t>(i)] - dst_mean) *
                            (src[static_cast<size_t>(i)] - src_mean).transpose();
     sigma *= one_over_n;
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Vector3d S = Eigen::Vector3d::Ones();  // Eq. (39): a rotation, never a reflection
-    if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) S(2) = -1;
     Pose T = Pose::Identity();
-    T.linear() = svd.matrixU() * S.asDiagonal() * svd.matrixV().transpose();  // Eq. (40)
+    T.linear() = best_rotation(sigma);
     T.translation() = dst_mean - T.linear() * src_mean;
     return T;
 }

@@ -3,6 +3,8 @@
 
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "articulate/motion/rigid_fit.hpp"
 
 namespace articulate::motion {
@@ -36,6 +38,51 @@ TEST(RigidFit, RecoversExactTransform) {
         EXPECT_EQ(r.iterations, 0);  // every point agreed with the plain fit: no sampling
         EXPECT_LT(r.rms, 1e-9);
     }
+}
+
+// Oracle: Eigen::umeyama (JacobiSVD) on the same points. The fit takes its rotation from a
+// closed-form eigen decomposition instead; the two must agree on the least-squares optimum
+// where it is unique: general clouds, flat ones (a door: the third singular value is the noise),
+// exactly planar ones, nearly isotropic ones (equal singular values: eigenvectors not unique),
+// and point sets mirrored by the noise-free map (the optimum is then the nearest rotation, not
+// the reflection).
+TEST(RigidFit, PlainFitAgreesWithEigenUmeyama) {
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0.0, 0.01);
+    std::uniform_real_distribution<double> u(-0.3, 0.3);
+    RigidFitConfig config;
+    config.inlier_threshold = 10.0;  // every point an inlier: the plain least-squares fit
+    for (int shape = 0; shape < 5; ++shape)
+        for (int trial = 0; trial < 40; ++trial) {
+            const Pose T = random_pose(rng);
+            std::vector<Eigen::Vector3d> src, dst;
+            const int n = 3 + trial % 30;
+            for (int i = 0; i < n; ++i) {
+                Eigen::Vector3d p(u(rng), u(rng), u(rng));
+                if (shape == 1) p.z() = 1e-3 * p.z();  // flat
+                if (shape == 2) p.z() = 0.0;           // planar
+                if (shape == 3) p = p.normalized() * 0.3;
+                src.push_back(p + Eigen::Vector3d(0, 0, 1.5));
+                Eigen::Vector3d q = p;
+                if (shape == 4) q.x() = -q.x();  // a reflection: no rotation maps it exactly
+                dst.push_back(T * (q + Eigen::Vector3d(0, 0, 1.5)) +
+                              Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+            }
+            Eigen::Matrix3Xd S(3, n), D(3, n);
+            for (int i = 0; i < n; ++i) {
+                S.col(i) = src[static_cast<size_t>(i)];
+                D.col(i) = dst[static_cast<size_t>(i)];
+            }
+            Pose expected;
+            expected.matrix() = Eigen::umeyama(S, D, false);
+            const RigidFitResult r = fit_rigid(src, dst, config);
+            ASSERT_TRUE(r.ok) << r.message;
+            EXPECT_LT(rotation_distance(r.T_dst_src, expected), 1e-9)
+                << "shape " << shape << ", trial " << trial;
+            EXPECT_LT(translation_distance(r.T_dst_src, expected), 1e-9)
+                << "shape " << shape << ", trial " << trial;
+            EXPECT_NEAR(r.T_dst_src.linear().determinant(), 1.0, 1e-12);
+        }
 }
 
 TEST(RigidFit, RejectsOutliersExactly) {
