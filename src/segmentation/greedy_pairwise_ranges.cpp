@@ -69,7 +69,7 @@ template <size_t B, size_t W>
         std::memcpy(&y, cy + t * cols.stride, sizeof y);
         std::memcpy(&z, cz + t * cols.stride, sizeof z);
         const size_t at = t * rows.stride;
-#pragma GCC unroll 4
+#pragma GCC unroll 8
         for (size_t r = 0; r < B; ++r) {
             const V dx = x - rx[at + r], dy = y - ry[at + r], dz = z - rz[at + r];
             const V d2 = dx * dx + dy * dy + dz * dz;
@@ -225,9 +225,23 @@ void smooth_baseline(FramePoints& p, int h) { smooth<4>(p, h); }
     fill_table<4, 8>(p, out);
     _mm256_zeroupper();
 }
+// Sixteen floats per instruction where the CPU has AVX-512: 8 rows x 16 columns, whose 16
+// running values take half of its 32 registers, so that each frame's loads (3 column vectors, 24
+// row broadcasts) serve four times the pairs of an AVX2 tile; the loop was bound by them.
+[[gnu::target("avx512f,popcnt")]] void fill_table_avx512(const FramePoints& p,
+                                                         PairwiseRanges& out) {
+    fill_table<8, 16>(p, out);
+    _mm256_zeroupper();
+}
 [[gnu::target("avx2,popcnt")]] void smooth_avx2(FramePoints& p, int h) {
     smooth<8>(p, h);
     _mm256_zeroupper();
+}
+
+bool has_avx512() {
+    static const bool avx512 =
+        __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("popcnt");
+    return avx512;
 }
 
 bool has_avx2() {
@@ -269,7 +283,9 @@ PairwiseRanges compute_pairwise_ranges(const FramePoints& points) {
     out.covisible.assign(nn, 0);
     if (points.n == 0 || points.k == 0) return out;
 #ifdef ARTICULATE_RANGES_AVX2
-    if (has_avx2())
+    if (has_avx512())
+        fill_table_avx512(points, out);
+    else if (has_avx2())
         fill_table_avx2(points, out);
     else
         fill_table_baseline(points, out);
