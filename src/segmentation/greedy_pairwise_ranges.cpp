@@ -6,10 +6,10 @@
 #include <cstring>
 #include <limits>
 
-// On x86 the O(k n^2) loop below (and the smoothing) is compiled twice, for the baseline ISA and
-// for AVX2, and the CPU picks one at run time: eight floats per instruction instead of four.
-// AVX2 without FMA, so that both versions round every operation alike and give bit-identical
-// results on any machine.
+// On x86 the O(k n^2) loop below is compiled for the baseline ISA, for AVX2 and for AVX-512
+// (the smoothing for the first two), and the CPU picks one at run time: 4, 8 or 16 floats per
+// instruction. Without FMA (the file is compiled with -ffp-contract=off), so that every version
+// rounds every operation alike and gives bit-identical results on any machine.
 #if defined(__GNUC__) && defined(__x86_64__)
 #define ARTICULATE_RANGES_AVX2 1
 #include <immintrin.h>
@@ -40,9 +40,9 @@ struct GroupPoints {
 /// r0.. of group `rows`) and the W columns of group `cols`; written once to lo and hi (B x W,
 /// row-major). Register-blocked: the running values stay in registers while the
 /// frames stream past, instead of a load and a store each per frame; each frame costs 3 column
-/// loads and 3 B row broadcasts, and the loop is bound by its arithmetic alone. 4 rows x 8
-/// columns in the AVX2 version (8 of its 16 registers hold the running values), 4 x 4 in the
-/// baseline one (SSE: 8 of 16 registers as well). A missing point is NaN and so is every
+/// loads and 3 B row broadcasts. 4 rows x 8 columns in the AVX2 version (8 of its 16
+/// registers hold the running values), 4 x 4 in the baseline one (SSE: 8 of 16 registers as
+/// well), 8 x 16 with AVX-512 (16 of 32). A missing point is NaN and so is every
 /// squared distance it enters: the selects below are std::min(lo, d2) and std::max(hi, d2),
 /// which keep their first argument when the comparison with NaN fails, so such pairs change
 /// neither, and the loop needs no mask or branch. Min and max of the squared distance suffice:
