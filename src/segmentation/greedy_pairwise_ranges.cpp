@@ -6,9 +6,8 @@
 #include <cstring>
 #include <limits>
 
-// On x86 the O(k n^2) loop below is compiled for the baseline ISA, for AVX2 and for AVX-512
-// (the smoothing for the first two), and the CPU picks one at run time: 4, 8 or 16 floats per
-// instruction. Without FMA (the file is compiled with -ffp-contract=off), so that every version
+// On x86 the O(k n^2) loop below and the smoothing are compiled for the baseline ISA, for AVX2
+// and for AVX-512, and the CPU picks one at run time: 4, 8 or 16 floats per instruction. Without FMA (the file is compiled with -ffp-contract=off), so that every version
 // rounds every operation alike and gives bit-identical results on any machine.
 #if defined(__GNUC__) && defined(__x86_64__)
 #define ARTICULATE_RANGES_AVX2 1
@@ -136,7 +135,8 @@ template <size_t B, size_t W>
 /// The local line fit of smooth_frame_points, vectorised over W features at a time: missing
 /// points are replaced by zeros with a zero count, so the window sums are plain additions and
 /// every sum equals the per-feature sum over the frames with a point, in frame order. The nine
-/// sums of a frame's window stay in registers (W = 8 with AVX2: 9 of its 16; W = 4 with SSE).
+/// sums of a frame's window stay in registers (W = 16 with AVX-512, 8 with AVX2: 9
+/// of its 16 registers; W = 4 with SSE).
 template <size_t W>
 [[gnu::always_inline]] inline void smooth(FramePoints& p, int h) {
     using V = typename Lanes<W>::type;
@@ -233,6 +233,10 @@ void smooth_baseline(FramePoints& p, int h) { smooth<4>(p, h); }
     fill_table<8, 16>(p, out);
     _mm256_zeroupper();
 }
+[[gnu::target("avx512f,popcnt")]] void smooth_avx512(FramePoints& p, int h) {
+    smooth<16>(p, h);
+    _mm256_zeroupper();
+}
 [[gnu::target("avx2,popcnt")]] void smooth_avx2(FramePoints& p, int h) {
     smooth<8>(p, h);
     _mm256_zeroupper();
@@ -300,6 +304,10 @@ PairwiseRanges compute_pairwise_ranges(const FramePoints& points) {
 void smooth_frame_points(FramePoints& points, int half_window) {
     if (half_window <= 0 || points.n == 0) return;
 #ifdef ARTICULATE_RANGES_AVX2
+    if (has_avx512()) {
+        smooth_avx512(points, half_window);
+        return;
+    }
     if (has_avx2()) {
         smooth_avx2(points, half_window);
         return;
