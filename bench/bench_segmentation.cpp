@@ -4,7 +4,10 @@
 // Scene: a static background (50 %), a drawer sliding 15 cm (25 %) and a door opening 40
 // degrees (25 %), 2 mm noise per coordinate, 10 % of observations missing.
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <Eigen/Geometry>
@@ -112,4 +115,35 @@ BENCHMARK(BM_ClusteringAndJoints)->Args({300, 150})->Args({1000, 150})->Args({30
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// --simd=baseline|avx2|avx512 caps the vector instruction set of the pairwise loop and the
+// smoothing (default: the best the CPU has), so that every version can be timed on one machine.
+int main(int argc, char** argv) {
+    std::vector<char*> rest;
+    for (int i = 0; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a.rfind("--simd=", 0) != 0) {
+            rest.push_back(argv[i]);
+            continue;
+        }
+        const std::string v = a.substr(7);
+        if (v == "baseline") {
+            segmentation::set_simd_limit(segmentation::Simd::Baseline);
+        } else if (v == "avx2") {
+            segmentation::set_simd_limit(segmentation::Simd::Avx2);
+        } else if (v == "avx512") {
+            segmentation::set_simd_limit(segmentation::Simd::Avx512);
+        } else {
+            std::fprintf(stderr, "bench_segmentation: --simd: expected baseline, avx2 or avx512, not '%s'\n", v.c_str());
+            return 2;
+        }
+    }
+    const char* names[] = {"baseline", "avx2", "avx512"};
+    std::fprintf(stderr, "pairwise loop and smoothing: %s\n",
+                 names[static_cast<int>(segmentation::simd_in_use())]);
+    int n = static_cast<int>(rest.size());
+    benchmark::Initialize(&n, rest.data());
+    if (benchmark::ReportUnrecognizedArguments(n, rest.data())) return 2;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

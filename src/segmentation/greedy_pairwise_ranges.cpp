@@ -1,6 +1,7 @@
 #include "articulate/segmentation/greedy_pairwise_ranges.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -242,19 +243,30 @@ void smooth_baseline(FramePoints& p, int h) { smooth<4>(p, h); }
     _mm256_zeroupper();
 }
 
-bool has_avx512() {
-    static const bool avx512 =
-        __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("popcnt");
-    return avx512;
-}
-
-bool has_avx2() {
-    static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
-    return avx2;
+Simd cpu_simd() {
+    static const Simd best = [] {
+        if (!__builtin_cpu_supports("popcnt")) return Simd::Baseline;
+        if (__builtin_cpu_supports("avx512f")) return Simd::Avx512;
+        if (__builtin_cpu_supports("avx2")) return Simd::Avx2;
+        return Simd::Baseline;
+    }();
+    return best;
 }
 #endif
 
+std::atomic<int> simd_limit{static_cast<int>(Simd::Avx512)};
+
 }  // namespace
+
+Simd simd_in_use() {
+#ifdef ARTICULATE_RANGES_AVX2
+    return static_cast<Simd>(std::min(static_cast<int>(cpu_simd()), simd_limit.load()));
+#else
+    return Simd::Baseline;
+#endif
+}
+
+void set_simd_limit(Simd limit) { simd_limit = static_cast<int>(limit); }
 
 FramePoints frame_points(const FeatureTracks& tracks, const std::vector<int>& features) {
     FramePoints p;
@@ -286,16 +298,13 @@ PairwiseRanges compute_pairwise_ranges(const FramePoints& points) {
     out.range.assign(nn, 0.0f);
     out.covisible.assign(nn, 0);
     if (points.n == 0 || points.k == 0) return out;
+    switch (simd_in_use()) {
 #ifdef ARTICULATE_RANGES_AVX2
-    if (has_avx512())
-        fill_table_avx512(points, out);
-    else if (has_avx2())
-        fill_table_avx2(points, out);
-    else
-        fill_table_baseline(points, out);
-#else
-    fill_table_baseline(points, out);
+        case Simd::Avx512: fill_table_avx512(points, out); break;
+        case Simd::Avx2: fill_table_avx2(points, out); break;
 #endif
+        default: fill_table_baseline(points, out);
+    }
     mirror_upper_triangle(out.range, static_cast<size_t>(points.n));
     mirror_upper_triangle(out.covisible, static_cast<size_t>(points.n));
     return out;
@@ -303,17 +312,13 @@ PairwiseRanges compute_pairwise_ranges(const FramePoints& points) {
 
 void smooth_frame_points(FramePoints& points, int half_window) {
     if (half_window <= 0 || points.n == 0) return;
+    switch (simd_in_use()) {
 #ifdef ARTICULATE_RANGES_AVX2
-    if (has_avx512()) {
-        smooth_avx512(points, half_window);
-        return;
-    }
-    if (has_avx2()) {
-        smooth_avx2(points, half_window);
-        return;
-    }
+        case Simd::Avx512: smooth_avx512(points, half_window); break;
+        case Simd::Avx2: smooth_avx2(points, half_window); break;
 #endif
-    smooth_baseline(points, half_window);
+        default: smooth_baseline(points, half_window);
+    }
 }
 
 PairwiseRanges compute_pairwise_ranges(const FeatureTracks& tracks,

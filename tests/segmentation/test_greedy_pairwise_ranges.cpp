@@ -1,5 +1,7 @@
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -95,4 +97,42 @@ TEST(PairwiseRanges, SmoothingIsExactOnUniformMotionWithGaps) {
     segmentation::smooth_frame_points(p, 4);
     EXPECT_GT(before, 0.004);
     EXPECT_LT(spread(p.x), 0.45 * before);
+}
+
+// Oracle: the baseline version. Every vector version the CPU has (capped one by one) must give
+// the same smoothed points and the same table, bit for bit, at sizes that leave partial tiles
+// and vectors; the versions the CPU lacks are skipped.
+TEST(PairwiseRanges, EveryVectorVersionGivesIdenticalResults) {
+    const std::vector<SceneBody> bodies{
+        {23, {0, 0, 1.8}, 0.6, [](int) { return Eigen::Isometry3d::Identity(); }},
+        {14, {0.3, 0, 1.2}, 0.2, [](int t) { return translation({0.003 * t, 0, -0.002 * t}); }},
+        {10, {-0.3, 0.1, 1.4}, 0.3,
+         [](int t) { return rotation_about({-0.2, 0, 1.4}, {0, 1, 0}, 0.015 * t); }}};
+    const RigidScene s = make_rigid_scene(bodies, 70, 0.004, 0.2, 9);
+    std::vector<int> all;
+    for (int f = 0; f < s.tracks.num_features(); ++f) all.push_back(f);
+    const auto run = [&](segmentation::Simd limit) {
+        segmentation::set_simd_limit(limit);
+        segmentation::FramePoints p = segmentation::frame_points(s.tracks, all);
+        segmentation::smooth_frame_points(p, 4);
+        return std::pair{p, segmentation::compute_pairwise_ranges(p)};
+    };
+    const auto [p0, r0] = run(segmentation::Simd::Baseline);
+    ASSERT_EQ(segmentation::simd_in_use(), segmentation::Simd::Baseline);
+    int compared = 0;
+    for (const auto limit : {segmentation::Simd::Avx2, segmentation::Simd::Avx512}) {
+        const auto [p, r] = run(limit);
+        if (segmentation::simd_in_use() != limit) continue;  // the CPU lacks it
+        ++compared;
+        const auto same_bits = [](const std::vector<float>& a, const std::vector<float>& b) {
+            return a.size() == b.size() &&
+                   std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+        };
+        EXPECT_TRUE(same_bits(p.x, p0.x) && same_bits(p.y, p0.y) && same_bits(p.z, p0.z))
+            << "smoothing, version " << static_cast<int>(limit);
+        EXPECT_TRUE(same_bits(r.range, r0.range)) << "ranges, version " << static_cast<int>(limit);
+        EXPECT_EQ(r.covisible, r0.covisible) << "version " << static_cast<int>(limit);
+    }
+    segmentation::set_simd_limit(segmentation::Simd::Avx512);  // no cap for the other tests
+    RecordProperty("vector_versions_compared", compared);
 }

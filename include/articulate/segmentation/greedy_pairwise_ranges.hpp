@@ -41,6 +41,17 @@ struct FramePoints {
     }
 };
 
+/// The vector instruction sets the O(k n^2) loop and the smoothing are compiled for (x86; one
+/// is chosen at run time from what the CPU has). Every version gives bit-identical results.
+enum class Simd { Baseline = 0, Avx2 = 1, Avx512 = 2 };
+
+/// The version in use: the best the CPU has, at most the limit (Baseline off x86).
+Simd simd_in_use();
+
+/// Caps the version for the whole process (default: no cap), to measure or test one
+/// version on a CPU that has a better one.
+void set_simd_limit(Simd limit);
+
 /// The listed features' points (indices into tracks); feature a of the result is features[a].
 FramePoints frame_points(const FeatureTracks& tracks, const std::vector<int>& features);
 
