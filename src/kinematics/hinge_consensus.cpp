@@ -5,34 +5,31 @@
 #include <cmath>
 #include <numbers>
 
-#include "articulate/core/se3.hpp"
-
 namespace articulate::kinematics::detail {
 
 std::vector<bool> hinge_consensus(const std::vector<Eigen::Matrix3d>& R,
                                   const std::vector<Eigen::Vector3d>& t,
+                                  const std::vector<Eigen::Vector3d>& w,
                                   const Eigen::Vector3d& near, double gate, double min_angle,
                                   int max_hypotheses) {
     const size_t n = R.size();
-    // Per frame, once: I - R, the rotation vector and its angle (every hypothesis reads them).
+    // Per frame, once: I - R and the rotation angle (every hypothesis reads them).
     std::vector<Eigen::Matrix3d> I_minus_R(n);
-    std::vector<Eigen::Vector3d> w(n);
     std::vector<double> angle(n);
     std::vector<size_t> candidates;
     for (size_t k = 0; k < n; ++k) {
         I_minus_R[k] = Eigen::Matrix3d::Identity() - R[k];
-        w[k] = so3_log(R[k]);
         angle[k] = w[k].norm();
         if (angle[k] >= min_angle) candidates.push_back(k);
     }
-    std::vector<bool> best(n, true);
-    if (candidates.empty() || max_hypotheses < 1) return best;
+    if (candidates.empty() || max_hypotheses < 1) return std::vector<bool>(n, true);
     const size_t m = std::min(candidates.size(), static_cast<size_t>(max_hypotheses));
     const double cos_tol = std::cos(10.0 * std::numbers::pi / 180.0);
     const double gate2 = gate * gate;
     size_t best_count = 0;
     double best_cost = std::numeric_limits<double>::infinity();
-    std::vector<bool> agree(n);
+    // Bytes rather than vector<bool>: the loop below writes one per frame and hypothesis.
+    std::vector<unsigned char> agree(n), best(n, 1);
     for (size_t c = 0; c < m; ++c) {
         const size_t k = candidates[c * candidates.size() / m];
         const Eigen::Vector3d a = w[k] / angle[k];
@@ -60,7 +57,7 @@ std::vector<bool> hinge_consensus(const std::vector<Eigen::Matrix3d>& R,
             best = agree;
         }
     }
-    return best;
+    return std::vector<bool>(best.begin(), best.end());
 }
 
 }  // namespace articulate::kinematics::detail

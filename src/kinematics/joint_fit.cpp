@@ -57,50 +57,55 @@ Data keyframe_data(std::vector<const Traj*> trajs, const Eigen::Vector3d& centro
     // Keyframes: a frame joins when the trajectories moved by more than keyframe_motion since
     // the last keyframe (median over trajectories). A handle at rest repeats one measurement;
     // counting it once per frame would let a dwell outvote the motion.
-    std::vector<bool> keep(static_cast<size_t>(d.frames), false);
-    std::vector<Eigen::Vector3d> last(d.trajs.size(), Eigen::Vector3d::Constant(std::nan("")));
-    std::vector<double> moved;
-    for (int f = 0; f < d.frames; ++f) {
-        moved.clear();
-        bool fresh = false;  // some trajectory seen for the first time
-        for (size_t i = 0; i < d.trajs.size(); ++i) {
-            const Eigen::Vector3d& p = (*d.trajs[i])[static_cast<size_t>(f)];
-            if (!p.allFinite()) continue;
-            if (!last[i].allFinite())
-                fresh = true;
-            else
-                moved.push_back((p - last[i]).norm());
+    const size_t n = d.trajs.size(), frames_n = static_cast<size_t>(d.frames);
+    // Which observations are finite, trajectory by trajectory (every pass below asks): x - x is
+    // 0 for finite x and NaN otherwise, so the sum is 0 exactly when allFinite() holds.
+    std::vector<unsigned char> finite(n * frames_n);
+    for (size_t i = 0; i < n; ++i)
+        for (size_t f = 0; f < frames_n; ++f) {
+            const Eigen::Vector3d& p = (*d.trajs[i])[f];
+            finite[i * frames_n + f] = (p.x() - p.x()) + (p.y() - p.y()) + (p.z() - p.z()) == 0.0;
         }
-        if (!fresh && moved.empty()) continue;
+    std::vector<unsigned char> keep(frames_n, 0), seen(n, 0);  // seen: last[i] is set
+    std::vector<Eigen::Vector3d> last(n);
+    const double moved_limit = detail::squared_limit(config.keyframe_motion);
+    for (size_t f = 0; f < frames_n; ++f) {
+        size_t moved = 0, above = 0;  // distances to the last keyframe, and those beyond the limit
+        bool fresh = false;           // some trajectory seen for the first time
+        for (size_t i = 0; i < n; ++i) {
+            if (!finite[i * frames_n + f]) continue;
+            if (!seen[i]) {
+                fresh = true;
+            } else {
+                ++moved;
+                above += ((*d.trajs[i])[f] - last[i]).squaredNorm() > moved_limit ? 1 : 0;
+            }
+        }
+        if (!fresh && moved == 0) continue;
         // The median (element size / 2 of the sorted distances) exceeds keyframe_motion exactly
         // when at least size - size / 2 of the distances do: a count instead of a selection.
-        bool k = fresh;
-        if (!k) {
-            const auto above = std::count_if(moved.begin(), moved.end(),
-                                             [&](double m) { return m > config.keyframe_motion; });
-            k = static_cast<size_t>(above) >= moved.size() - moved.size() / 2;
-        }
-        if (!k) continue;
-        keep[static_cast<size_t>(f)] = true;
-        for (size_t i = 0; i < d.trajs.size(); ++i) {
-            const Eigen::Vector3d& p = (*d.trajs[i])[static_cast<size_t>(f)];
-            if (p.allFinite()) last[i] = p;
-        }
+        if (!fresh && above < moved - moved / 2) continue;
+        keep[f] = 1;
+        for (size_t i = 0; i < n; ++i)
+            if (finite[i * frames_n + f]) {
+                last[i] = (*d.trajs[i])[f];
+                seen[i] = 1;
+            }
     }
     int kept = 0;
-    for (bool k : keep) kept += k ? 1 : 0;
-    if (kept < config.min_observations) keep.assign(keep.size(), true);  // no motion: keep all
-    d.slot.assign(static_cast<size_t>(d.frames), -1);
-    for (int f = 0; f < d.frames; ++f)
-        if (keep[static_cast<size_t>(f)]) d.slot[static_cast<size_t>(f)] = d.num_keyframes++;
-    d.key.resize(d.trajs.size());
-    for (size_t i = 0; i < d.trajs.size(); ++i) {
+    for (unsigned char k : keep) kept += k;
+    if (kept < config.min_observations) keep.assign(keep.size(), 1);  // no motion: keep all
+    d.slot.assign(frames_n, -1);
+    for (size_t f = 0; f < frames_n; ++f)
+        if (keep[f]) d.slot[f] = d.num_keyframes++;
+    d.key.resize(n);
+    for (size_t i = 0; i < n; ++i) {
         const Traj& t = *d.trajs[i];
         detail::KeyTrajectory& k = d.key[i];
         k.points.reserve(static_cast<size_t>(d.num_keyframes));
         k.frames.reserve(static_cast<size_t>(d.num_keyframes));
-        for (size_t f = 0; f < t.size(); ++f)
-            if (keep[f] && t[f].allFinite()) {
+        for (size_t f = 0; f < frames_n; ++f)
+            if (keep[f] && finite[i * frames_n + f]) {
                 k.points.push_back(t[f]);
                 k.frames.push_back(static_cast<int>(f));
             }

@@ -49,6 +49,25 @@ inline int count_valid(const Traj& t) {
     return n;
 }
 
+/// The largest squared distance whose distance, as norm() rounds it (the square root of the
+/// squared norm), is at most r [m]: comparing squared norms against it decides |x| > r exactly
+/// as the norms would (the square root is correctly rounded, hence monotone), without the root.
+inline double squared_limit(double r) {
+    if (!std::isfinite(r)) return r;
+    double x = r * r;
+    while (x > 0.0 && std::sqrt(x) > r) x = std::nextafter(x, 0.0);
+    while (std::sqrt(std::nextafter(x, std::numeric_limits<double>::infinity())) <= r)
+        x = std::nextafter(x, std::numeric_limits<double>::infinity());
+    return x;
+}
+
+/// S += d d^T element by element: the products and sums of Eigen's outer product, without the
+/// temporary that the compiler passes through the stack on every call.
+inline void add_outer(Eigen::Matrix3d& S, const Eigen::Vector3d& d) {
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) S(r, c) += d(r) * d(c);
+}
+
 /// Trajectory t's observation at frame f, or null when f is no keyframe or t was not seen there.
 inline const Eigen::Vector3d* observation_at(const KeyTrajectory& t, int f) {
     const auto it = std::lower_bound(t.frames.begin(), t.frames.end(), f);

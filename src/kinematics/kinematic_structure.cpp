@@ -37,9 +37,13 @@ FrameBits observed_frames(const FeatureTracks& tracks, const std::vector<int>& f
     for (size_t i = 0; i < features.size(); ++i) {
         uint64_t* row = m.bits.data() + i * m.words;
         for (int t = 0; t < tracks.num_frames(); ++t) {
+            // has_point and point.allFinite() without branches (they mispredict on the gaps):
+            // x - x is 0 for finite x and NaN otherwise.
             const TrackObservation& o = tracks.at(features[i], t);
-            if (o.has_point && o.point.allFinite())
-                row[static_cast<size_t>(t) / 64] |= uint64_t{1} << (static_cast<size_t>(t) % 64);
+            const Eigen::Vector3f& p = o.point;
+            const bool ok =
+                o.has_point & ((p.x() - p.x()) + (p.y() - p.y()) + (p.z() - p.z()) == 0.0f);
+            row[static_cast<size_t>(t) / 64] |= uint64_t{ok} << (static_cast<size_t>(t) % 64);
         }
     }
     return m;
