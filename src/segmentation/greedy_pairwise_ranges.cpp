@@ -152,8 +152,27 @@ template <size_t W>
         float* __restrict yt = y0.data() + t * np;
         float* __restrict zt = z0.data() + t * np;
         float* __restrict mt = m0.data() + t * np;
-        for (size_t a = 0; a < n; ++a) {
-            const bool ok = x[a] == x[a];  // not NaN; a select, so that it vectorises
+        // Whole vectors by explicit selects (the compiler made the scalar loop branch on NaN),
+        // the rest point by point.
+        size_t a = 0;
+        for (; a + W <= n; a += W) {
+            V xv, yv, zv;
+            std::memcpy(&xv, x + a, sizeof xv);
+            std::memcpy(&yv, y + a, sizeof yv);
+            std::memcpy(&zv, z + a, sizeof zv);
+            const auto ok = xv == xv;  // not NaN
+            const V zero{}, one = zero + 1.0f;
+            xv = ok ? xv : zero;
+            yv = ok ? yv : zero;
+            zv = ok ? zv : zero;
+            const V mv = ok ? one : zero;
+            std::memcpy(xt + a, &xv, sizeof xv);
+            std::memcpy(yt + a, &yv, sizeof yv);
+            std::memcpy(zt + a, &zv, sizeof zv);
+            std::memcpy(mt + a, &mv, sizeof mv);
+        }
+        for (; a < n; ++a) {
+            const bool ok = x[a] == x[a];
             xt[a] = ok ? x[a] : 0.0f;
             yt[a] = ok ? y[a] : 0.0f;
             zt[a] = ok ? z[a] : 0.0f;
