@@ -125,31 +125,7 @@ int prismatic_residuals(const Data& d, const Eigen::Vector3d& a, double thr,
     return inliers;
 }
 
-/// How many of v[0..n) lie below x, and how many at or below it.
-std::pair<size_t, size_t> ranks_of(const double* v, size_t n, double x) {
-    size_t below = 0, at_or_below = 0, j = 0;
-#if defined(__SSE2__)
-    // Two values per instruction; the comparison masks (all ones: -1) are subtracted.
-    __m128i lt = _mm_setzero_si128(), le = _mm_setzero_si128();
-    const __m128d xx = _mm_set1_pd(x);
-    for (; j + 2 <= n; j += 2) {
-        const __m128d y = _mm_loadu_pd(v + j);
-        lt = _mm_sub_epi64(lt, _mm_castpd_si128(_mm_cmplt_pd(y, xx)));
-        le = _mm_sub_epi64(le, _mm_castpd_si128(_mm_cmple_pd(y, xx)));
-    }
-    below =
-        static_cast<size_t>(_mm_cvtsi128_si64(lt) + _mm_cvtsi128_si64(_mm_unpackhi_epi64(lt, lt)));
-    at_or_below =
-        static_cast<size_t>(_mm_cvtsi128_si64(le) + _mm_cvtsi128_si64(_mm_unpackhi_epi64(le, le)));
-#endif
-    for (; j < n; ++j) {
-        below += v[j] < x ? 1 : 0;
-        at_or_below += v[j] <= x ? 1 : 0;
-    }
-    return {below, at_or_below};
-}
-
-/// One pass over v[0..n) for the median search at x: its ranks as ranks_of, and the values
+/// One pass over v[0..n) for the median search at x: how many values lie below x and how many at or below it, and the values
 /// next to x, the largest below and the smallest above it (-inf, +inf when there is none).
 struct Around {
     size_t below = 0, at_or_below = 0;
@@ -209,8 +185,8 @@ double median_by_scan(std::vector<double>& v) {
     const size_t m = v.size() / 2;
     if (v.size() <= 48) {
         for (const double x : v) {
-            const auto [below, at_or_below] = ranks_of(v.data(), v.size(), x);
-            if (below <= m && m < at_or_below) return x;
+            const Around r = around(v.data(), v.size(), x);
+            if (r.below <= m && m < r.at_or_below) return x;
         }
     }
     auto mid = v.begin() + static_cast<long>(m);

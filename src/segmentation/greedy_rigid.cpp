@@ -9,8 +9,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <Eigen/Core>
-
 #include "articulate/segmentation/greedy_pairwise_ranges.hpp"
 
 namespace articulate::segmentation {

@@ -33,12 +33,6 @@ struct FramePoints {
     std::vector<float> x, y, z;
     int mask_words = 0;               ///< 64-bit words per feature in `seen`
     std::vector<std::uint64_t> seen;  ///< bit t of feature a: word a * mask_words + t / 64
-
-    bool has_point(int a, int t) const {
-        const size_t word =
-            static_cast<size_t>(a) * static_cast<size_t>(mask_words) + static_cast<size_t>(t / 64);
-        return (seen[word] >> (t % 64)) & 1u;
-    }
 };
 
 /// The vector instruction sets the O(k n^2) loop and the smoothing are compiled for (x86; one
