@@ -66,6 +66,9 @@ void add_run(CLI::App& app, Action& action) {
     cmd->add_option("--trim-before-loss", opts->trim_before_loss,
                     "observations dropped before a feature fails the forward-backward check "
                     "(default 4; 0: none)");
+    cmd->add_option("--min-feature-inlier-share", opts->min_feature_inlier_share,
+                    "leave out features their body's poses explain in fewer than this share "
+                    "of frames (default 0.8; 0: keep all)");
     cmd->add_option("--keyframe-interval", opts->keyframe_interval,
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,

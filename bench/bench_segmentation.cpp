@@ -95,6 +95,26 @@ void BM_Kinematics(benchmark::State& state) {
 BENCHMARK(BM_Kinematics)->Args({300, 150})->Args({1000, 150})->Args({3000, 150})
     ->Unit(benchmark::kMillisecond);
 
+// The pipeline's check of every feature against its body's poses (motion::assign_features),
+// run between the poses and the joints; on this scene it changes no label, so no second pose
+// pass follows.
+void BM_AssignFeatures(benchmark::State& state) {
+    const FeatureTracks tracks = make_scene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+    const auto seg = segmentation::segment_greedy(tracks, segmentation::GreedyConfig{});
+    const auto poses = motion::estimate_body_poses(tracks, seg.labels, seg.num_bodies,
+                                                   motion::BodyPosesConfig{});
+    int changed = 0;
+    for (auto _ : state) {
+        const auto a = motion::assign_features(tracks, seg.labels, poses.T_camera_body,
+                                               motion::BodyPosesConfig{});
+        changed = a.num_to_static + a.num_dropped;
+        benchmark::DoNotOptimize(a);
+    }
+    state.counters["changed"] = changed;
+}
+BENCHMARK(BM_AssignFeatures)->Args({300, 150})->Args({1000, 150})->Args({3000, 150})
+    ->Unit(benchmark::kMillisecond);
+
 // Clustering + per-body poses + joint detection and tree (what the paper timed together).
 void BM_ClusteringAndJoints(benchmark::State& state) {
     const FeatureTracks tracks = make_scene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));

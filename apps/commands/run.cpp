@@ -40,6 +40,8 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.detection_grid) c.klt.detection_grid = c.sift.klt.detection_grid = *o.detection_grid;
     if (o.redetect_interval) c.klt.redetect_interval = *o.redetect_interval;
     if (o.trim_before_loss) c.klt.trim_before_loss = *o.trim_before_loss;
+    if (o.min_feature_inlier_share)
+        c.motion.min_feature_inlier_share = *o.min_feature_inlier_share;
     if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
     if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
     if (o.smoothing_half_window) c.segmentation.smoothing_half_window = *o.smoothing_half_window;
@@ -69,6 +71,12 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
         << t.observations_without_depth << " observations without depth\n";
     out << "segmentation: " << r.segmentation.message;
     if (r.num_rigid_merges > 0) out << "; " << r.num_rigid_merges << " rigidly joined bodies merged";
+    if (r.num_pose_outliers > 0)
+        out << "; " << r.num_pose_outliers
+            << " features left out as their body's motion did not explain them";
+    if (r.num_moved_to_static > 0)
+        out << "; " << r.num_moved_to_static
+            << " features given back to the static body, which explains them as well";
     out << "\n";
     out << "bodies: " << r.model.bodies.size() << "\n";
     for (const Body& b : r.model.bodies)

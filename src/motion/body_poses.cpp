@@ -1,5 +1,7 @@
 #include "articulate/motion/body_poses.hpp"
 
+#include <algorithm>
+#include <array>
 #include <optional>
 
 #include "articulate/core/se3.hpp"
@@ -122,6 +124,45 @@ void refine_model(const FeatureTracks& tracks, const std::vector<int>& features,
     }
 }
 
+/// Share of feature f's observations that one point fixed in the body explains (within the
+/// fit's inlier threshold), -1 with fewer than min_feature_frames observations in frames where
+/// the body has a pose. The point is the per-coordinate median of the observations mapped into
+/// the body frame: not the model point, because where a body's pose rests on few features (a
+/// door's first frames, before features of its own are detected) the poses follow the very
+/// feature in question. Both over at most kSampled frames evenly spread over the usable ones:
+/// the share and the median need no more.
+double explained_share(const FeatureTracks& tracks, int f, const RigidTrajectory& traj,
+                       const std::vector<Pose, Eigen::aligned_allocator<Pose>>& T_body_camera,
+                       const BodyPosesConfig& config, std::vector<int>& frames,
+                       std::vector<Eigen::Vector3d>& in_body,
+                       std::array<std::vector<double>, 3>& coord) {
+    constexpr size_t kSampled = 31;
+    frames.clear();
+    for (int t = 0; t < tracks.num_frames(); ++t)
+        if (tracks.at(f, t).has_point && traj.valid[static_cast<size_t>(t)]) frames.push_back(t);
+    const size_t n = frames.size();
+    if (n == 0 || static_cast<int>(n) < config.min_feature_frames) return -1.0;
+    const size_t m = std::min(n, kSampled);
+    in_body.clear();
+    for (auto& c : coord) c.clear();
+    for (size_t i = 0; i < m; ++i) {
+        const int t = frames[i * (n - 1) / std::max<size_t>(m - 1, 1)];
+        in_body.push_back(T_body_camera[static_cast<size_t>(t)] *
+                          tracks.at(f, t).point.cast<double>());
+        for (int d = 0; d < 3; ++d) coord[static_cast<size_t>(d)].push_back(in_body.back()[d]);
+    }
+    Eigen::Vector3d anchor;
+    for (int d = 0; d < 3; ++d) {
+        auto& c = coord[static_cast<size_t>(d)];
+        std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(m / 2), c.end());
+        anchor[d] = c[m / 2];
+    }
+    const double thr2 = config.fit.inlier_threshold * config.fit.inlier_threshold;
+    size_t inliers = 0;
+    for (const Eigen::Vector3d& x : in_body) inliers += (x - anchor).squaredNorm() <= thr2 ? 1 : 0;
+    return static_cast<double>(inliers) / static_cast<double>(m);
+}
+
 /// One body: model points at the reference frame, then a RANSAC rigid fit per frame.
 RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& features,
                            const BodyPosesConfig& config, int body,
@@ -199,6 +240,14 @@ bool BodyPosesConfig::is_valid(std::string* why) const {
         if (why) *why = "refine_rounds must be >= 0";
         return false;
     }
+    if (!(min_feature_inlier_share >= 0.0 && min_feature_inlier_share <= 1.0)) {
+        if (why) *why = "min_feature_inlier_share must lie in [0, 1]";
+        return false;
+    }
+    if (min_feature_frames < 1) {
+        if (why) *why = "min_feature_frames must be at least 1";
+        return false;
+    }
     if (min_points < 3) {
         if (why) *why = "min_points must be at least 3";
         return false;
@@ -231,6 +280,55 @@ BodyPosesResult estimate_body_poses(const FeatureTracks& tracks, const std::vect
         result.num_valid_frames.push_back(valid);
     }
     return result;
+}
+
+FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector<int>& labels,
+                                  const std::vector<RigidTrajectory>& T_camera_body,
+                                  const BodyPosesConfig& config) {
+    FeatureAssignment out;
+    out.labels = labels;
+    if (!(config.min_feature_inlier_share > 0.0) || T_camera_body.empty() ||
+        static_cast<int>(labels.size()) != tracks.num_features())
+        return out;
+    using Poses = std::vector<Pose, Eigen::aligned_allocator<Pose>>;
+    std::vector<Poses> T_body_camera(T_camera_body.size());
+    for (size_t b = 0; b < T_camera_body.size(); ++b) {
+        const RigidTrajectory& traj = T_camera_body[b];
+        if (traj.num_frames() != tracks.num_frames()) return out;
+        T_body_camera[b].resize(traj.T_camera_body.size());
+        for (size_t t = 0; t < traj.T_camera_body.size(); ++t)
+            if (traj.valid[t]) T_body_camera[b][t] = traj.T_camera_body[t].inverse();
+    }
+    std::vector<int> frames;
+    std::vector<Eigen::Vector3d> in_body;
+    std::array<std::vector<double>, 3> coord;
+    const double need = config.min_feature_inlier_share;
+    for (int f = 0; f < tracks.num_features(); ++f) {
+        const int b = labels[static_cast<size_t>(f)];
+        if (b < 0 || b >= static_cast<int>(T_camera_body.size())) continue;
+        const double own = explained_share(tracks, f, T_camera_body[static_cast<size_t>(b)],
+                                           T_body_camera[static_cast<size_t>(b)], config, frames,
+                                           in_body, coord);
+        if (own < 0.0) continue;  // too few frames to judge
+        if (b != 0) {
+            // Near a hinge a still feature keeps its distances to the door's features for a
+            // while and joins their cluster; the door's pose fit then tilts the hinge through
+            // it. Explained by the still background at least as well, it is background: the
+            // simpler motion (Katz 2013 puts the still features in the background first).
+            const double still = explained_share(tracks, f, T_camera_body[0], T_body_camera[0],
+                                                 config, frames, in_body, coord);
+            if (still >= need && still >= own) {
+                out.labels[static_cast<size_t>(f)] = 0;
+                ++out.num_to_static;
+                continue;
+            }
+        }
+        if (own < need) {
+            out.labels[static_cast<size_t>(f)] = -1;
+            ++out.num_dropped;
+        }
+    }
+    return out;
 }
 
 }  // namespace articulate::motion

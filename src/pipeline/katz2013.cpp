@@ -122,6 +122,10 @@ bool Katz2013Config::is_valid(std::string* why) const {
         if (why) *why = "max_frames must be >= 0";
         return false;
     }
+    if (max_outlier_passes < 0) {
+        if (why) *why = "max_outlier_passes must be >= 0";
+        return false;
+    }
     if (max_rigid_merge_rounds < 0) {
         if (why) *why = "max_rigid_merge_rounds must be >= 0";
         return false;
@@ -185,6 +189,20 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
         Stopwatch motion_time;
         report("motion", 0, 1);
         poses = motion::estimate_body_poses(result.tracks, result.labels, num_bodies, config.motion);
+        // Features the body's own motion does not explain take no part in its poses or joints,
+        // and still features clustered with a moving body go back to the background. Without
+        // them the poses of the frames they dominated (a door's first frames, before features
+        // of its own are detected) come out right, and show the next ones.
+        for (int pass = 0; pass < config.max_outlier_passes && num_bodies >= 2; ++pass) {
+            motion::FeatureAssignment a = motion::assign_features(
+                result.tracks, result.labels, poses.T_camera_body, config.motion);
+            if (a.num_to_static + a.num_dropped == 0) break;
+            result.labels = std::move(a.labels);
+            result.num_pose_outliers += a.num_dropped;
+            result.num_moved_to_static += a.num_to_static;
+            poses = motion::estimate_body_poses(result.tracks, result.labels, num_bodies,
+                                                config.motion);
+        }
         motion_seconds += motion_time.seconds();
         report("motion", 1, 1);
         if (num_bodies < 2) break;

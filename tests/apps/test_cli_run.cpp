@@ -287,7 +287,8 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
          {std::tuple{"--detection-grid", "0", "detection_grid"},
           std::tuple{"--redetect-interval", "-3", "redetect_interval"},
           std::tuple{"--trim-before-loss", "-1", "trim_before_loss"},
-          std::tuple{"--epsilon-reference-depth", "-2", "epsilon_reference_depth"}}) {
+          std::tuple{"--epsilon-reference-depth", "-2", "epsilon_reference_depth"},
+          std::tuple{"--min-feature-inlier-share", "1.5", "min_feature_inlier_share"}}) {
         r = run_cli({"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), option,
                      value});
         EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;

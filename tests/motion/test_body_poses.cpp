@@ -207,6 +207,32 @@ TEST(BodyPoses, BodyUnseenAtFrameZeroUsesLaterReference) {
     EXPECT_EQ(r.warnings.size(), 2u);
 }
 
+TEST(BodyPoses, AssignmentGivesStillFeaturesBackAndDropsSlidingOnes) {
+    // The exact labels are the oracle: feature 5 is still but labelled with the moving body
+    // (clustered with a door near its hinge), feature 25 moves with body 1
+    // for its first ten frames and then slides off by 1 cm a frame (a window dragged along an
+    // edge): the body explains it in 11 or 12 of its 30 frames, under half.
+    Scene s = make_scene(30);
+    s.labels[5] = 1;
+    for (int t = 10; t < 30; ++t) s.tracks.at(25, t).point += Eigen::Vector3f(0.01f * (t - 9), 0, 0);
+    const BodyPosesConfig config;
+    const BodyPosesResult poses = estimate_body_poses(s.tracks, s.labels, 2, config);
+    const FeatureAssignment a = assign_features(s.tracks, s.labels, poses.T_camera_body, config);
+    EXPECT_EQ(a.num_to_static, 1);
+    EXPECT_EQ(a.num_dropped, 1);
+    ASSERT_EQ(a.labels.size(), s.labels.size());
+    for (size_t f = 0; f < a.labels.size(); ++f) {
+        const int expected = f == 5 ? 0 : (f == 25 ? -1 : s.labels[f]);
+        EXPECT_EQ(a.labels[f], expected) << "feature " << f;
+    }
+    // Off, every label stays.
+    BodyPosesConfig off;
+    off.min_feature_inlier_share = 0.0;
+    const FeatureAssignment kept = assign_features(s.tracks, s.labels, poses.T_camera_body, off);
+    EXPECT_EQ(kept.labels, s.labels);
+    EXPECT_EQ(kept.num_to_static + kept.num_dropped, 0);
+}
+
 TEST(BodyPoses, BadInputReportsWhy) {
     const Scene s = make_scene(3);
     const BodyPosesResult r = estimate_body_poses(s.tracks, {0, 1}, 2, BodyPosesConfig{});
@@ -215,6 +241,9 @@ TEST(BodyPoses, BadInputReportsWhy) {
     BodyPosesConfig bad;
     bad.min_points = 2;
     EXPECT_FALSE(bad.is_valid());
+    BodyPosesConfig bad_share;
+    bad_share.min_feature_inlier_share = 1.5;
+    EXPECT_FALSE(bad_share.is_valid());
 }
 
 }  // namespace

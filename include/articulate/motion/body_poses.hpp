@@ -29,6 +29,17 @@ struct BodyPosesConfig {
     double continuity_translation = 0.03;            ///< [m]
     double continuity_translation_per_frame = 0.01;  ///< [m]
 
+    /// assign_features: a feature of which no point fixed in its body stays within
+    /// fit.inlier_threshold of where it was seen in this share of the frames is not on that
+    /// body (a feature that slid along an edge or followed a shadow, a feature of the frame
+    /// next to a hinge clustered with the door). Katz 2013 Sec. IV-C fits the poses with RANSAC
+    /// against such features; the joints must not use them either. 0.8 is the fitness Katz
+    /// 2013 asks of a joint model; on 18 simulated sequences the pipeline typed 17 of 33 joints
+    /// right with it, 15 with 0.5 and 14 without the check (BENCHMARK.md). 0 = keep every
+    /// feature.
+    double min_feature_inlier_share = 0.8;
+    /// assign_features leaves features with fewer frames than this as they are.
+    int min_feature_frames = 5;
     bool is_valid(std::string* why = nullptr) const;
 };
 
@@ -46,6 +57,19 @@ struct BodyPosesResult {
 /// A feature first seen after frame 0 joins its body's model points at the first frame where the
 /// body's pose is known, so tracks that start late still contribute. When a body has too few
 /// points at frame 0, its first frame with enough points is the reference (a warning says so).
+struct FeatureAssignment {
+    std::vector<int> labels;  ///< per feature, as the input with the changes below
+    int num_to_static = 0;    ///< moved to the static body 0, which explains them as well
+    int num_dropped = 0;      ///< set to -1: their body does not explain them
+};
+
+/// Checks every labelled feature against the poses of its body (BodyPosesConfig::
+/// min_feature_inlier_share): a feature of a moving body that the static body 0 explains at
+/// least as well goes to body 0, one that its own body does not explain to -1.
+FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector<int>& labels,
+                                  const std::vector<RigidTrajectory>& T_camera_body,
+                                  const BodyPosesConfig& config);
+
 BodyPosesResult estimate_body_poses(const FeatureTracks& tracks, const std::vector<int>& labels,
                                     int num_bodies, const BodyPosesConfig& config);
 

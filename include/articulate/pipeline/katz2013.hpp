@@ -31,6 +31,9 @@ struct Katz2013Config {
     /// re-estimate (Katz, Brock 2010 merge bodies connected by rigid joints). At most this many
     /// rounds; 0 keeps the clusters as they are.
     int max_rigid_merge_rounds = 3;
+    /// Rounds of motion::assign_features (features their body's poses do not explain left
+    /// out, still ones given back to the background) and estimating the poses again.
+    int max_outlier_passes = 3;
 
     bool is_valid(std::string* why = nullptr) const;
 };
@@ -54,6 +57,11 @@ struct PipelineResult {
     segmentation::SegmentationResult segmentation;
     std::vector<std::string> warnings;  ///< from the pose and joint stages
     int num_rigid_merges = 0;           ///< bodies merged into another through a rigid joint
+    /// Features unlabelled (-1) because their body's poses did not explain them
+    /// (motion::BodyPosesConfig::min_feature_inlier_share).
+    int num_pose_outliers = 0;
+    /// Features of moving bodies moved to the static body, which explains them as well.
+    int num_moved_to_static = 0;
 };
 
 /// Runs the pipeline over the frames of `source` (from its current position). Throws
