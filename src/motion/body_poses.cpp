@@ -100,14 +100,22 @@ void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
     }
 }
 
+using Poses = std::vector<Pose, Eigen::aligned_allocator<Pose>>;
+
+/// T_body_camera per frame (identity where the body has no pose).
+Poses inverse_poses(const RigidTrajectory& traj) {
+    Poses T_body_camera(traj.T_camera_body.size());
+    for (size_t t = 0; t < T_body_camera.size(); ++t)
+        if (traj.valid[t]) T_body_camera[t] = traj.T_camera_body[t].inverse();
+    return T_body_camera;
+}
+
 /// Each model point as the mean of its observations in the body frame that lie within
 /// `threshold` of the current point (a point with none keeps its value).
 void refine_model(const FeatureTracks& tracks, const std::vector<int>& features,
                   const RigidTrajectory& traj, double threshold,
                   std::vector<std::optional<Eigen::Vector3d>>& model) {
-    std::vector<Pose, Eigen::aligned_allocator<Pose>> T_body_camera(traj.T_camera_body.size());
-    for (size_t t = 0; t < T_body_camera.size(); ++t)
-        if (traj.valid[t]) T_body_camera[t] = traj.T_camera_body[t].inverse();
+    const Poses T_body_camera = inverse_poses(traj);
     for (size_t k = 0; k < features.size(); ++k) {
         if (!model[k]) continue;
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -126,20 +134,20 @@ void refine_model(const FeatureTracks& tracks, const std::vector<int>& features,
 
 /// Share of feature f's observations that one point fixed in the body explains (within the
 /// fit's inlier threshold), -1 with fewer than min_feature_frames observations in frames where
-/// the body has a pose. The point is the per-coordinate median of the observations mapped into
+/// the body has a pose. `seen`: the frames in which f has a 3-D point. The point is the per-coordinate median of the observations mapped into
 /// the body frame: not the model point, because where a body's pose rests on few features (a
 /// door's first frames, before features of its own are detected) the poses follow the very
 /// feature in question. Both over at most kSampled frames evenly spread over the usable ones:
 /// the share and the median need no more.
-double explained_share(const FeatureTracks& tracks, int f, const RigidTrajectory& traj,
-                       const std::vector<Pose, Eigen::aligned_allocator<Pose>>& T_body_camera,
+double explained_share(const FeatureTracks& tracks, int f, const std::vector<int>& seen,
+                       const RigidTrajectory& traj, const Poses& T_body_camera,
                        const BodyPosesConfig& config, std::vector<int>& frames,
                        std::vector<Eigen::Vector3d>& in_body,
                        std::array<std::vector<double>, 3>& coord) {
     constexpr size_t kSampled = 31;
     frames.clear();
-    for (int t = 0; t < tracks.num_frames(); ++t)
-        if (tracks.at(f, t).has_point && traj.valid[static_cast<size_t>(t)]) frames.push_back(t);
+    for (int t : seen)
+        if (traj.valid[static_cast<size_t>(t)]) frames.push_back(t);
     const size_t n = frames.size();
     if (n == 0 || static_cast<int>(n) < config.min_feature_frames) return -1.0;
     const size_t m = std::min(n, kSampled);
@@ -290,23 +298,22 @@ FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector
     if (!(config.min_feature_inlier_share > 0.0) || T_camera_body.empty() ||
         static_cast<int>(labels.size()) != tracks.num_features())
         return out;
-    using Poses = std::vector<Pose, Eigen::aligned_allocator<Pose>>;
-    std::vector<Poses> T_body_camera(T_camera_body.size());
-    for (size_t b = 0; b < T_camera_body.size(); ++b) {
-        const RigidTrajectory& traj = T_camera_body[b];
+    std::vector<Poses> T_body_camera;
+    for (const RigidTrajectory& traj : T_camera_body) {
         if (traj.num_frames() != tracks.num_frames()) return out;
-        T_body_camera[b].resize(traj.T_camera_body.size());
-        for (size_t t = 0; t < traj.T_camera_body.size(); ++t)
-            if (traj.valid[t]) T_body_camera[b][t] = traj.T_camera_body[t].inverse();
+        T_body_camera.push_back(inverse_poses(traj));
     }
-    std::vector<int> frames;
+    std::vector<int> seen, frames;
     std::vector<Eigen::Vector3d> in_body;
     std::array<std::vector<double>, 3> coord;
     const double need = config.min_feature_inlier_share;
     for (int f = 0; f < tracks.num_features(); ++f) {
         const int b = labels[static_cast<size_t>(f)];
         if (b < 0 || b >= static_cast<int>(T_camera_body.size())) continue;
-        const double own = explained_share(tracks, f, T_camera_body[static_cast<size_t>(b)],
+        seen.clear();
+        for (int t = 0; t < tracks.num_frames(); ++t)
+            if (tracks.at(f, t).has_point) seen.push_back(t);
+        const double own = explained_share(tracks, f, seen, T_camera_body[static_cast<size_t>(b)],
                                            T_body_camera[static_cast<size_t>(b)], config, frames,
                                            in_body, coord);
         if (own < 0.0) continue;  // too few frames to judge
@@ -315,8 +322,8 @@ FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector
             // while and joins their cluster; the door's pose fit then tilts the hinge through
             // it. Explained by the still background at least as well, it is background: the
             // simpler motion (Katz 2013 puts the still features in the background first).
-            const double still = explained_share(tracks, f, T_camera_body[0], T_body_camera[0],
-                                                 config, frames, in_body, coord);
+            const double still = explained_share(tracks, f, seen, T_camera_body[0],
+                                                 T_body_camera[0], config, frames, in_body, coord);
             if (still >= need && still >= own) {
                 out.labels[static_cast<size_t>(f)] = 0;
                 ++out.num_to_static;
