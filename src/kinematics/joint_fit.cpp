@@ -11,6 +11,7 @@
 #include "articulate/core/se3.hpp"
 #include "articulate/motion/rigid_fit.hpp"
 #include "joint_hypotheses.hpp"
+#include "revolute_refinement.hpp"
 #include "trajectory_choice.hpp"
 
 namespace articulate::kinematics {
@@ -247,6 +248,32 @@ std::optional<RigidTrajectory> motion_of_features(const Data& d, const JointFitC
 }
 
 /// The model selection on the chosen trajectories; d is empty for invalid configs.
+/// The chosen type's axis line into the result: origin (revolute: the axis point nearest the
+/// child's centroid), radius, joint values (the axis sign makes the largest excursion positive)
+/// and travel.
+void set_geometry(JointFitResult& result, const Eigen::Vector3d& axis, const Eigen::Vector3d& point,
+                  const Data& d, const RigidTrajectory* poses) {
+    result.axis = axis;
+    result.origin = d.centroid;
+    if (result.type == JointType::Revolute) {
+        result.origin = point + result.axis.dot(d.centroid - point) * result.axis;
+        result.radius = (d.centroid - result.origin).norm();
+    }
+    result.values = joint_values(result.type, result.axis, point, d, poses);
+    const auto [lo, hi] = std::minmax_element(result.values.begin(), result.values.end());
+    if (!result.values.empty() && std::abs(*lo) > std::abs(*hi)) {  // largest excursion positive
+        result.axis = -result.axis;
+        for (double& x : result.values) x = -x;
+    }
+    if (!result.values.empty()) {
+        const auto [lo2, hi2] = std::minmax_element(result.values.begin(), result.values.end());
+        const double range = *hi2 - *lo2;
+        result.travel = result.type == JointType::Revolute    ? range * result.radius
+                        : result.type == JointType::Prismatic ? range
+                                                              : 0.0;
+    }
+}
+
 JointFitResult fit(const Data& d, const RigidTrajectory* poses, const JointFitConfig& config) {
     JointFitResult result;
     if (std::string why; !config.is_valid(&why)) {
@@ -302,30 +329,40 @@ JointFitResult fit(const Data& d, const RigidTrajectory* poses, const JointFitCo
 
     // Geometry and configuration tracking for the chosen type.
     const Hypothesis& chosen = hyp[idx(result.type)];
-    result.axis = chosen.axis;
-    result.origin = d.centroid;
-    if (result.type == JointType::Revolute) {
-        result.origin = chosen.point + result.axis.dot(d.centroid - chosen.point) * result.axis;
-        result.radius = (d.centroid - result.origin).norm();
-    }
-    result.values = joint_values(result.type, result.axis, chosen.point, d, poses);
-    const auto [lo, hi] = std::minmax_element(result.values.begin(), result.values.end());
-    if (!result.values.empty() && std::abs(*lo) > std::abs(*hi)) {  // largest excursion positive
-        result.axis = -result.axis;
-        for (double& x : result.values) x = -x;
-    }
-    if (!result.values.empty()) {
-        const auto [lo2, hi2] = std::minmax_element(result.values.begin(), result.values.end());
-        const double range = *hi2 - *lo2;
-        result.travel = result.type == JointType::Revolute    ? range * result.radius
-                        : result.type == JointType::Prismatic ? range
-                                                              : 0.0;
-    }
+    set_geometry(result, chosen.axis, chosen.point, d, poses);
     result.num_trajectories = static_cast<int>(d.trajs.size());
     result.num_observations = d.num_obs;
     result.ok = true;
     result.message = "ok";
     return result;
+}
+
+/// A revolute joint's axis from every trajectory under the hinge constraint
+/// (detail::refine_revolute), started from the fitted axis and joint values: the poses' screw
+/// axis carries their errors (features that slid along a door's edge tilt every frame's fit
+/// the same way), which the refinement discounts. The type and its evidence stay as fitted.
+void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& config,
+            JointFitResult& result) {
+    if (!result.ok || result.type != JointType::Revolute || !config.refine || d.trajs.size() < 3 ||
+        result.values.empty())
+        return;
+    // It refines angles, it does not find them: without a turn in the values (no poses in the
+    // frames the child moved) the circles' axis stays.
+    const auto [lo, hi] = std::minmax_element(result.values.begin(), result.values.end());
+    if (*hi - *lo < config.min_rotation_for_poses) return;
+    std::vector<Traj> points;
+    std::vector<std::vector<int>> frames;
+    for (const detail::KeyTrajectory& k : d.key) {
+        points.push_back(k.points);
+        frames.push_back(k.frames);
+    }
+    const detail::RevoluteRefinement r = detail::refine_revolute(
+        points, frames, result.values, {result.axis, result.origin}, config.noise_sigma,
+        config.inlier_threshold / config.noise_sigma, config.max_hinge_observations);
+    if (!r.ok) return;
+    set_geometry(result, r.axis.direction, r.axis.point, d, poses);
+    result.axis_refined = true;
+    result.num_off_hinge = r.num_discounted;
 }
 
 }  // namespace
@@ -347,6 +384,7 @@ bool JointFitConfig::is_valid(std::string* why) const {
     if (max_trajectories < 1) return fail("max_trajectories must be at least 1");
     if (min_observations < 3) return fail("min_observations must be at least 3");
     if (!(min_rotation_for_poses >= 0.0)) return fail("min_rotation_for_poses must be >= 0 [rad]");
+    if (max_hinge_observations < 12) return fail("max_hinge_observations must be at least 12");
     return true;
 }
 
@@ -384,20 +422,37 @@ JointFitResult fit_joint_chosen(const std::vector<Traj>& chosen, const Trajector
     return fit(d, &T_parent_child, config);
 }
 
+void refine_joint_chosen(const std::vector<Traj>& chosen, const TrajectoryChoice& choice,
+                         int frames, const RigidTrajectory& T_parent_child,
+                         const JointFitConfig& config, JointFitResult& result) {
+    if (!result.ok || result.type != JointType::Revolute || !config.is_valid()) return;
+    std::vector<const Traj*> trajs;
+    for (const Traj& t : chosen) trajs.push_back(&t);
+    const Data d = keyframe_data(std::move(trajs), choice.centroid, frames, config);
+    refine(d, &T_parent_child, config, result);
+}
+
 }  // namespace detail
 
 JointFitResult fit_joint(const std::vector<Traj>& child_trajectories_in_parent,
                          const JointFitConfig& config) {
     const Data d =
         config.is_valid() ? select_trajectories(child_trajectories_in_parent, config) : Data{};
-    return fit(d, nullptr, config);
+    // The child's motion from its features (what fit derives when given no poses), kept for
+    // the refinement.
+    const std::optional<RigidTrajectory> poses = motion_of_features(d, config);
+    JointFitResult result = fit(d, poses ? &*poses : nullptr, config);
+    refine(d, poses ? &*poses : nullptr, config, result);
+    return result;
 }
 
 JointFitResult fit_joint(const std::vector<Traj>& child_trajectories_in_parent,
                          const RigidTrajectory& T_parent_child, const JointFitConfig& config) {
     const Data d =
         config.is_valid() ? select_trajectories(child_trajectories_in_parent, config) : Data{};
-    return fit(d, &T_parent_child, config);
+    JointFitResult result = fit(d, &T_parent_child, config);
+    refine(d, &T_parent_child, config, result);
+    return result;
 }
 
 }  // namespace articulate::kinematics

@@ -49,17 +49,19 @@ FrameBits observed_frames(const FeatureTracks& tracks, const std::vector<int>& f
     return m;
 }
 
-/// fit_joint on the child's feature trajectories in the parent's frame (Katz 2013 Sec. IV-D:
-/// relative motion). fit_joint uses at most max_trajectories of them, chosen by their numbers of
-/// valid frames, and the others only through their first position; so only the chosen ones are
-/// mapped into the parent's frame in every frame (the same result as mapping all of them).
-/// observed: observed_frames of child_features.
-JointFitResult fit_child_in_parent(const FeatureTracks& tracks,
-                                   const std::vector<int>& child_features,
-                                   const FrameBits& observed,
-                                   const RigidTrajectory& T_camera_parent,
-                                   const RigidTrajectory& T_parent_child,
-                                   const JointFitConfig& config) {
+/// The child's feature trajectories in the parent's frame that fit_joint would use (Katz 2013
+/// Sec. IV-D: relative motion). fit_joint uses at most max_trajectories of them, chosen by their
+/// numbers of valid frames, and the others only through their first position; so only the
+/// chosen ones are mapped into the parent's frame in every frame (the same fit as on all of
+/// them). observed: observed_frames of child_features.
+struct ChildInParent {
+    std::vector<Traj> chosen;
+    detail::TrajectoryChoice choice;
+};
+
+ChildInParent child_in_parent(const FeatureTracks& tracks, const std::vector<int>& child_features,
+                              const FrameBits& observed, const RigidTrajectory& T_camera_parent,
+                              const JointFitConfig& config) {
     const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::nan(""));
     const int frames = tracks.num_frames();
     // T_parent_camera in the parent's valid frames, the only ones used.
@@ -97,7 +99,7 @@ JointFitResult fit_child_in_parent(const FeatureTracks& tracks,
             }
         chosen.push_back(std::move(traj));
     }
-    return detail::fit_joint_chosen(chosen, choice, frames, T_parent_child, config);
+    return {std::move(chosen), choice};
 }
 
 RigidTrajectory relative_poses(const RigidTrajectory& T_camera_parent,
@@ -194,6 +196,7 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
     // Joint hypotheses, fitted on demand per ordered (parent, child) pair.
     std::map<std::pair<int, int>, size_t> fitted;
     std::map<int, FrameBits> observed;  // per child body, computed on demand
+    std::map<std::pair<int, int>, ChildInParent> revolute_inputs;  // of the revolute pairs
     auto fit_pair = [&](int parent, int child) -> const JointFitResult& {
         const auto key = std::make_pair(parent, child);
         if (auto it = fitted.find(key); it != fitted.end()) return result.pairs[it->second];
@@ -203,8 +206,13 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
         auto seen = observed.find(child);
         if (seen == observed.end())
             seen = observed.emplace(child, observed_frames(tracks, features)).first;
-        result.pairs.push_back(fit_child_in_parent(tracks, features, seen->second, Tp,
-                                                   relative_poses(Tp, Tc), config.joint));
+        ChildInParent in_parent = child_in_parent(tracks, features, seen->second, Tp, config.joint);
+        result.pairs.push_back(detail::fit_joint_chosen(in_parent.chosen, in_parent.choice,
+                                                        tracks.num_frames(), relative_poses(Tp, Tc),
+                                                        config.joint));
+        // Kept for the refinement, should the joint enter the tree.
+        if (result.pairs.back().type == JointType::Revolute)
+            revolute_inputs.emplace(key, std::move(in_parent));
         result.pair_ids.push_back(key);
         fitted[key] = result.pairs.size() - 1;
         return result.pairs.back();
@@ -260,7 +268,17 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
             weight[static_cast<size_t>(best_v)] >= config.root_preference * best_w)
             best_u = 0;
         if (best_v >= 0) {
-            const JointFitResult& r = fit_pair(best_u, best_v);
+            fit_pair(best_u, best_v);
+            JointFitResult& r = result.pairs[fitted.at({best_u, best_v})];
+            // Only the joints of the tree get the revolute axis refinement (it costs more than
+            // the rest of a pair's fit); the tree was chosen on the fits without it.
+            if (const auto in = revolute_inputs.find({best_u, best_v});
+                in != revolute_inputs.end() && r.type == JointType::Revolute)
+                detail::refine_joint_chosen(
+                    in->second.chosen, in->second.choice, tracks.num_frames(),
+                    relative_poses(T_camera_body[static_cast<size_t>(best_u)],
+                                   T_camera_body[static_cast<size_t>(best_v)]),
+                    config.joint, r);
             result.model.joints.push_back(
                 to_model_joint(best_u, best_v, r, T_camera_body[static_cast<size_t>(best_u)]));
         } else {

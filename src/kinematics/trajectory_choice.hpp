@@ -30,4 +30,12 @@ JointFitResult fit_joint_chosen(const std::vector<std::vector<Eigen::Vector3d>>&
                                 const RigidTrajectory& T_parent_child,
                                 const JointFitConfig& config);
 
+/// The revolute axis of a fit_joint_chosen result refined from the same trajectories under the
+/// hinge constraint (what fit_joint does after its fit); other types are left as they are.
+/// Separate, so that estimate_kinematics refines only the joints of its tree.
+void refine_joint_chosen(const std::vector<std::vector<Eigen::Vector3d>>& chosen,
+                         const TrajectoryChoice& choice, int frames,
+                         const RigidTrajectory& T_parent_child, const JointFitConfig& config,
+                         JointFitResult& result);
+
 }  // namespace articulate::kinematics::detail

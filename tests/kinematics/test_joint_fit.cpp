@@ -265,6 +265,55 @@ TEST(JointFit, ARunOfStuckPoseFramesDoesNotMoveTheAxis) {
     });
 }
 
+// The microwave of the simulator: the door's pose estimates lean on features of the cabinet
+// whose windows followed the door's edge, and their relative rotations are tilted, more the
+// wider the door opens (here 4 deg at the full 60 deg; 4.5-12.5 deg were measured on the
+// simulated microwave). 4 of the door's 30 trajectories are such features: still for the
+// first third, then sliding 9 cm along the cabinet's front. Refined over all trajectories under
+// the hinge constraint, with the sliding ones discounted, the axis is the true hinge; the
+// poses' screw axis alone (refine = false, the oracle that the test can fail) is 4 deg off.
+TEST(JointFit, TiltedPosesAndSlidingFeaturesDoNotTiltTheAxis) {
+    const Eigen::Vector3d a(0.0, 1.0, 0.0), p(-0.3, 0.0, 2.0);
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+        std::mt19937 rng(seed);
+        const auto features = test::patch({-0.28, -0.4, 2.0}, {0.6, 0, 0}, {0, 0.8, 0}, 26, rng);
+        const auto angles = test::linspace(0.0, 60.0 * kDeg, 45);
+        Motion m;
+        RigidTrajectory poses;
+        for (double q : angles) {
+            m.push_back(test::rotation_about(a, p, q));
+            poses.push_back(test::rotation_about(Eigen::Vector3d::UnitX(), p, 4.0 * q / 60.0) *
+                            m.back());
+        }
+        std::vector<Traj> trajs = test::apply_motion(features, m);
+        for (int k = 0; k < 4; ++k) {
+            Traj slide;
+            const Eigen::Vector3d start(-0.25 + 0.1 * k, -0.3 + 0.15 * k, 2.0);
+            for (size_t t = 0; t < angles.size(); ++t) {
+                const double s = t < 15 ? 0.0 : 0.09 * static_cast<double>(t - 15) / 29.0;
+                slide.push_back(start + Eigen::Vector3d(s, 0.0, 0.0));
+            }
+            trajs.push_back(slide);
+        }
+        const std::vector<Traj> measured = test::kinect_measure(trajs, rng);
+        const JointFitResult r = fit_joint(measured, poses, JointFitConfig{});
+        ASSERT_EQ(r.type, JointType::Revolute) << seed;
+        EXPECT_LT(test::axis_angle_deg(r.axis, a), 1.0) << seed;
+        EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 0.005) << seed;
+        EXPECT_NEAR(r.values.back(), 60.0 * kDeg, 2.0 * kDeg) << seed;
+        // Off the hinge: the sliding features' later frames, and few others.
+        EXPECT_TRUE(r.axis_refined);
+        EXPECT_GT(r.num_off_hinge, 10) << seed;
+        EXPECT_LT(r.num_off_hinge, r.num_observations / 4) << seed;
+        JointFitConfig unrefined;
+        unrefined.refine = false;
+        const JointFitResult u = fit_joint(measured, poses, unrefined);
+        ASSERT_EQ(u.type, JointType::Revolute) << seed;
+        EXPECT_FALSE(u.axis_refined);
+        EXPECT_GT(test::axis_angle_deg(u.axis, a), 3.0) << seed;
+    }
+}
+
 TEST(JointFit, FreeMotionIsDisconnected) {
     std::mt19937 rng(12);
     std::normal_distribution<double> n(0.0, 1.0);

@@ -35,8 +35,15 @@ struct JointFitConfig {
     int ransac_iterations = 100;
     int max_trajectories = 24;  ///< features used per pair (evenly chosen); bounds the run time
     int min_observations = 3;   ///< valid frames a trajectory needs to take part
-    bool refine = true;         ///< geometric (Ceres) refinement of the circle fits and the axis
-    int max_refine_observations = 600;  ///< observations in the joint axis refinement (subsampled)
+    /// Geometric refinement: of the circle fits and the coaxial axis (Ceres), and of a revolute
+    /// joint's axis over all trajectories under the hinge constraint (docs/kinematics.md).
+    bool refine = true;
+    /// Observations in the coaxial-circle refinement (subsampled).
+    int max_refine_observations = 600;
+    /// Observations in the revolute refinement over all trajectories (those of evenly spaced
+    /// frames): on 18 simulated sequences 300 and 600 gave the same axes within 0.7 deg and
+    /// 1.2 mm, at half the cost.
+    int max_hinge_observations = 300;
     double min_rotation_for_poses = 0.05;  ///< [rad] poses give the revolute axis beyond this
     uint64_t seed = 1;
 
@@ -61,6 +68,11 @@ struct JointFitResult {
     std::vector<double> values;
     int num_trajectories = 0;  ///< trajectories used
     int num_observations = 0;
+    /// Revolute: the axis was refined over the trajectories under the hinge constraint
+    /// (JointFitConfig::refine), and how many of the observations it used lay more than the
+    /// inlier threshold off the refined hinge (discounted by its robust loss).
+    bool axis_refined = false;
+    int num_off_hinge = 0;
     std::string message;
 };
 

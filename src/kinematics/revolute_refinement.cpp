@@ -1,0 +1,275 @@
+#include "revolute_refinement.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace articulate::kinematics::detail {
+
+namespace {
+
+/// One observation: trajectory, slot of its frame among the angles solved for (-1: the anchor
+/// frame, whose angle is held), the point.
+struct Obs {
+    size_t traj;
+    int slot;
+    double* theta;
+    Eigen::Vector3d y;
+};
+
+}  // namespace
+
+// The model: y = p + R(a, theta_f) (x_i - p) + noise, p = p0 + alpha u0 + beta v0 on the axis
+// (the offsets across the initial direction fix the point's free slide along the axis), R by
+// Rodrigues' formula; the angle of one frame is held (the common offset of the angles would
+// turn every x_i with it). Iteratively reweighted Levenberg-Marquardt on the Cauchy loss, the
+// points x_i eliminated by their 3x3 blocks (Schur complement), so that each step solves only
+// for the axis and the angles. Ceres solves the same problem (the coaxial-circle refinement
+// uses it), and was measured here first: 1.3 ms for 120 observations and 5 iterations, 5 ms
+// for 550, most of it Ceres' preprocessing and Schur solver per problem, against the 3 ms
+// budget of the whole joint stage (BENCHMARK.md); the structure below needs a few microseconds
+// per iteration.
+RevoluteRefinement refine_revolute(const std::vector<std::vector<Eigen::Vector3d>>& points,
+                                   const std::vector<std::vector<int>>& frames,
+                                   const std::vector<double>& angles, const AxisLine& initial,
+                                   double noise_sigma, double loss_scale, int max_observations) {
+    RevoluteRefinement out;
+    out.axis = initial;
+    const Eigen::Vector3d a0 = initial.direction.normalized();
+    const Eigen::Vector3d p0 = initial.point;
+    if (points.size() != frames.size() || points.size() < 3 || !a0.allFinite() || !p0.allFinite() ||
+        !(noise_sigma > 0.0) || !(loss_scale > 0.0))
+        return out;
+    Eigen::Matrix<double, 3, 2> uv;
+    uv.col(0) = a0.unitOrthogonal();
+    uv.col(1) = a0.cross(uv.col(0));
+
+    // Frames with observations and a starting angle; at most max_observations, from every
+    // stride-th frame, so that the frames kept still span the whole motion.
+    std::map<int, int> per_frame;
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (points[i].size() != frames[i].size()) return out;
+        for (size_t j = 0; j < points[i].size(); ++j) {
+            const int f = frames[i][j];
+            if (f >= 0 && f < static_cast<int>(angles.size()) && points[i][j].allFinite() &&
+                std::isfinite(angles[static_cast<size_t>(f)]))
+                ++per_frame[f];
+        }
+    }
+    int total = 0;
+    for (const auto& [f, n] : per_frame) total += n;
+    if (per_frame.size() < 3 || total < 12) return out;
+    const int cap = std::max(max_observations, 12);
+    const size_t stride = static_cast<size_t>((total + cap - 1) / cap);
+    if (stride > 1) {
+        std::map<int, int> kept;
+        size_t k = 0;
+        for (const auto& [f, n] : per_frame)
+            if (k++ % stride == 0) kept.emplace(f, n);
+        if (kept.size() >= 3) per_frame = std::move(kept);
+    }
+    int anchor = per_frame.begin()->first;
+    for (const auto& [f, n] : per_frame)
+        if (n > per_frame[anchor]) anchor = f;
+    std::map<int, double> theta;  // ordered: the same input gives the same problem
+    std::map<int, int> slot;
+    for (const auto& [f, n] : per_frame) {
+        theta[f] = angles[static_cast<size_t>(f)];
+        if (f != anchor) slot.emplace(f, static_cast<int>(slot.size()));
+    }
+    const int K = static_cast<int>(slot.size());
+    const int G = 4 + K;  // axis tangent (2), axis offset (2), the free angles
+
+    // Observations, and each trajectory's point at angle 0: its observations turned back.
+    std::vector<Obs> obs;
+    const size_t N = points.size();
+    std::vector<Eigen::Vector3d> x(N, Eigen::Vector3d::Zero());
+    std::vector<int> count(N, 0);
+    for (size_t i = 0; i < N; ++i)
+        for (size_t j = 0; j < points[i].size(); ++j) {
+            const auto it = theta.find(frames[i][j]);
+            if (it == theta.end() || !points[i][j].allFinite()) continue;
+            const auto s = slot.find(it->first);
+            obs.push_back({i, s == slot.end() ? -1 : s->second, &it->second, points[i][j]});
+            x[i] += p0 + Eigen::AngleAxisd(-it->second, a0) * (points[i][j] - p0);
+            ++count[i];
+        }
+    for (size_t i = 0; i < N; ++i)
+        if (count[i] > 0) x[i] /= count[i];
+
+    // Observations are grouped by trajectory: obs[first[i] .. first[i + 1]) are trajectory i's.
+    std::vector<size_t> first(N + 1, 0);
+    for (const Obs& o : obs) ++first[o.traj + 1];
+    for (size_t i = 0; i < N; ++i) first[i + 1] += first[i];
+
+    Eigen::Vector3d a = a0;
+    Eigen::Vector2d ab = Eigen::Vector2d::Zero();
+    std::vector<double> th(static_cast<size_t>(K));
+    for (const auto& [f, s] : slot) th[static_cast<size_t>(s)] = theta[f];
+    const double inv_sigma = 1.0 / noise_sigma, s2 = inv_sigma * inv_sigma,
+                 c2 = loss_scale * loss_scale;
+    // One rotation per frame, not per observation: slot k at index k, the anchor at index K.
+    std::vector<Eigen::Matrix3d> R(static_cast<size_t>(K) + 1);
+    std::vector<double> cos_of(static_cast<size_t>(K) + 1), sin_of(static_cast<size_t>(K) + 1);
+    const auto rotations = [&](const Eigen::Vector3d& axis, const std::vector<double>& angles_now) {
+        for (int k = 0; k <= K; ++k) {
+            const double t = k < K ? angles_now[static_cast<size_t>(k)] : theta[anchor];
+            R[static_cast<size_t>(k)] = Eigen::AngleAxisd(t, axis).toRotationMatrix();
+            cos_of[static_cast<size_t>(k)] = std::cos(t);
+            sin_of[static_cast<size_t>(k)] = std::sin(t);
+        }
+    };
+    const auto rotation_of = [&](const Obs& o) -> const Eigen::Matrix3d& {
+        return R[static_cast<size_t>(o.slot < 0 ? K : o.slot)];
+    };
+    // The robust cost sum rho(|r|^2), rho(s) = c^2 log(1 + s / c^2) (Cauchy).
+    const auto robust_cost = [&](const Eigen::Vector3d& axis, const Eigen::Vector2d& off,
+                                 const std::vector<double>& angles_now,
+                                 const std::vector<Eigen::Vector3d>& xs) {
+        rotations(axis, angles_now);
+        const Eigen::Vector3d p = p0 + uv * off;
+        double cost = 0.0;
+        for (const Obs& o : obs)
+            cost += c2 * std::log1p(
+                             s2 * (o.y - p - rotation_of(o) * (xs[o.traj] - p)).squaredNorm() / c2);
+        return cost;
+    };
+    double cost = robust_cost(a, ab, th, x);
+    double lambda = 1e-4;
+
+    // Normal equations of the reweighted problem. dr/dx_i = -R / sigma, so each point's block
+    // is a multiple h_i of the identity, and its cross terms are R^T times the others: A_i
+    // (with the axis) and one column per observation (with the observation's angle).
+    std::vector<double> h(N);
+    std::vector<Eigen::Matrix<double, 3, 4>> A(N);
+    std::vector<Eigen::Vector3d> bx(N), col(obs.size());
+    Eigen::MatrixXd Hgg(G, G), S(G, G);
+    Eigen::VectorXd bg(G), rhs(G);
+    for (int iteration = 0; iteration < 20; ++iteration) {
+        Eigen::Matrix<double, 3, 2> Ta;
+        Ta.col(0) = a.unitOrthogonal();
+        Ta.col(1) = a.cross(Ta.col(0));
+        rotations(a, th);
+        const Eigen::Vector3d p = p0 + uv * ab;
+        Hgg.setZero();
+        bg.setZero();
+        for (size_t i = 0; i < N; ++i) {
+            h[i] = 0.0;
+            A[i].setZero();
+            bx[i].setZero();
+        }
+        for (size_t o_index = 0; o_index < obs.size(); ++o_index) {
+            const Obs& o = obs[o_index];
+            const size_t f = static_cast<size_t>(o.slot < 0 ? K : o.slot);
+            const Eigen::Matrix3d& Rf = R[f];
+            const Eigen::Vector3d q = x[o.traj] - p;
+            const Eigen::Vector3d Rq = Rf * q;
+            const Eigen::Vector3d e = o.y - p - Rq;                    // r = e / sigma
+            const double ws = s2 / (1.0 + s2 * e.squaredNorm() / c2);  // Cauchy weight / sigma^2
+            // Jacobians of r times sigma, -d(p + Rq), the direction's along the tangent plane
+            // of the unit sphere.
+            const double c = cos_of[f], sn = sin_of[f], aq = a.dot(q);
+            // d(Rq)/da t = -sin q x t + (1 - cos)((a.q) t + (q.t) a), for the tangents t.
+            Eigen::Matrix<double, 3, 4> Jaxis;  // sigma * dr/d(axis)
+            for (int j = 0; j < 2; ++j) {
+                const Eigen::Vector3d t = Ta.col(j);
+                Jaxis.col(j) = sn * q.cross(t) - (1.0 - c) * (aq * t + q.dot(t) * a);
+            }
+            Jaxis.rightCols<2>().noalias() = Rf * uv - uv;
+            const Eigen::Vector3d Jt = -a.cross(Rq);  // sigma * dr/dtheta
+            const size_t i = o.traj;
+            h[i] += ws;
+            bx[i].noalias() -= ws * (Rf.transpose() * e);
+            A[i].noalias() -= ws * (Rf.transpose() * Jaxis);
+            Hgg.topLeftCorner<4, 4>().noalias() += ws * (Jaxis.transpose() * Jaxis);
+            bg.head<4>().noalias() += ws * (Jaxis.transpose() * e);
+            if (o.slot >= 0) {
+                const int k = 4 + o.slot;
+                col[o_index] = -ws * (Rf.transpose() * Jt);
+                const Eigen::Vector4d cross_term = ws * (Jaxis.transpose() * Jt);
+                Hgg.block<4, 1>(0, k) += cross_term;
+                Hgg.block<1, 4>(k, 0) += cross_term.transpose();
+                Hgg(k, k) += ws * Jt.squaredNorm();
+                bg(k) += ws * Jt.dot(e);
+            }
+        }
+        // Levenberg-Marquardt steps on the Schur complement; a step is kept if it lowers the
+        // robust cost, else the damping grows.
+        bool improved = false;
+        for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+            // Marquardt's scaling with a floor (as Ceres' min_lm_diagonal): an axis parameter
+            // without curvature gets no step rather than an arbitrary one.
+            S = Hgg;
+            for (int k = 0; k < G; ++k) S(k, k) += lambda * std::max(Hgg(k, k), 1e-6);
+            rhs = bg;
+            for (size_t i = 0; i < N; ++i) {
+                if (count[i] == 0 || !(h[i] > 0.0)) continue;
+                const double inv_h = 1.0 / (h[i] * (1.0 + lambda));
+                S.topLeftCorner<4, 4>().noalias() -= inv_h * (A[i].transpose() * A[i]);
+                rhs.head<4>().noalias() -= inv_h * (A[i].transpose() * bx[i]);
+                for (size_t u = first[i]; u < first[i + 1]; ++u) {
+                    if (obs[u].slot < 0) continue;
+                    const int k = 4 + obs[u].slot;
+                    const Eigen::Vector4d Ac = inv_h * (A[i].transpose() * col[u]);
+                    S.block<4, 1>(0, k) -= Ac;
+                    S.block<1, 4>(k, 0) -= Ac.transpose();
+                    rhs(k) -= inv_h * col[u].dot(bx[i]);
+                    for (size_t v = first[i]; v < first[i + 1]; ++v)
+                        if (obs[v].slot >= 0) S(k, 4 + obs[v].slot) -= inv_h * col[u].dot(col[v]);
+                }
+            }
+            const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+            const Eigen::VectorXd dg = -ldlt.solve(rhs);
+            if (ldlt.info() != Eigen::Success || !dg.allFinite()) {
+                lambda *= 10.0;
+                continue;
+            }
+            const Eigen::Vector3d a_new = (a + Ta * dg.head<2>()).normalized();
+            const Eigen::Vector2d ab_new = ab + dg.segment<2>(2);
+            std::vector<double> th_new = th;
+            for (int k = 0; k < K; ++k) th_new[static_cast<size_t>(k)] += dg(4 + k);
+            std::vector<Eigen::Vector3d> x_new = x;
+            for (size_t i = 0; i < N; ++i) {
+                if (count[i] == 0 || !(h[i] > 0.0)) continue;
+                Eigen::Vector3d g = bx[i] + A[i] * dg.head<4>();
+                for (size_t u = first[i]; u < first[i + 1]; ++u)
+                    if (obs[u].slot >= 0) g += col[u] * dg(4 + obs[u].slot);
+                x_new[i] -= g / (h[i] * (1.0 + lambda));
+            }
+            const double cost_new = robust_cost(a_new, ab_new, th_new, x_new);
+            if (cost_new < cost) {
+                improved = true;
+                // Converged once a step moves the axis by less than a fortieth of the accuracy
+                // asked of it (2 deg, 1 cm): 0.05 deg and 0.25 mm.
+                const bool settled = std::acos(std::min(1.0, std::abs(a.dot(a_new)))) < 8.7e-4 &&
+                                     (uv * (ab_new - ab)).norm() < 2.5e-4;
+                a = a_new;
+                ab = ab_new;
+                th = std::move(th_new);
+                x = std::move(x_new);
+                cost = cost_new;
+                lambda = std::max(lambda / 10.0, 1e-9);
+                if (settled) iteration = 20;
+            } else {
+                lambda *= 10.0;
+            }
+        }
+        if (!improved) break;
+    }
+    const AxisLine refined{a, p0 + uv * ab};
+    if (!refined.direction.allFinite() || !refined.point.allFinite()) return out;
+    out.ok = true;
+    out.axis = refined;
+    if (out.axis.direction.dot(a0) < 0.0) out.axis.direction = -out.axis.direction;
+    out.num_observations = static_cast<int>(obs.size());
+    rotations(a, th);
+    const Eigen::Vector3d p = refined.point;
+    for (const Obs& o : obs)
+        out.num_discounted +=
+            inv_sigma * (o.y - p - rotation_of(o) * (x[o.traj] - p)).norm() > loss_scale ? 1 : 0;
+    return out;
+}
+
+}  // namespace articulate::kinematics::detail

@@ -1,0 +1,36 @@
+#pragma once
+// Private to the kinematics stage: the maximum-likelihood revolute joint from all of the child's
+// trajectories at once. Every trajectory is one point fixed in the child, turned about the
+// common axis by one angle per frame that all trajectories share (the joint's configuration):
+// 4 axis parameters, one angle per frame, three coordinates per trajectory, against three
+// numbers per observation. This is the rigid constraint that per-frame pose fits and one circle
+// per trajectory each give up in part (Katz 2013 Sec. IV-D fits circles one by one; Sturm 2011
+// Sec. 4 fits the articulation model to the whole trajectory). A Cauchy loss lets the
+// observations that no hinge explains (a feature whose window slid along the door's edge)
+// fade out instead of tilting the axis.
+#include <Eigen/Core>
+#include <vector>
+
+#include "coaxial_circles.hpp"
+
+namespace articulate::kinematics::detail {
+
+struct RevoluteRefinement {
+    bool ok = false;  ///< false: too few observations or the solver failed; `axis` = initial
+    AxisLine axis;
+    int num_observations = 0;
+    /// Observations more than `loss_scale` noise sigmas off the refined model: the ones the
+    /// Cauchy loss discounted.
+    int num_discounted = 0;
+};
+
+/// points[i][j] is trajectory i at frame frames[i][j]; angles[f] the initial joint angle at
+/// frame f [rad] (about initial.direction, any common offset). noise_sigma [m] scales the
+/// residuals, loss_scale (in sigmas) is the Cauchy loss's scale. At most max_observations
+/// are used: the observations of evenly spaced frames.
+RevoluteRefinement refine_revolute(const std::vector<std::vector<Eigen::Vector3d>>& points,
+                                   const std::vector<std::vector<int>>& frames,
+                                   const std::vector<double>& angles, const AxisLine& initial,
+                                   double noise_sigma, double loss_scale, int max_observations);
+
+}  // namespace articulate::kinematics::detail
