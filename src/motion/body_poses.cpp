@@ -15,27 +15,35 @@ Eigen::Vector3d point_of(const FeatureTracks& tracks, int f, int t) {
 }
 
 /// First frame where at least min_points of the body's features have a 3-D point.
-int reference_frame(const FeatureTracks& tracks, const std::vector<int>& features, int min_points) {
+/// The first frame with at least `wanted` features with a 3-D point; failing that, the first
+/// frame with the most of them if that is at least min_points; -1 if none.
+int reference_frame(const FeatureTracks& tracks, const std::vector<int>& features, int wanted,
+                    int min_points) {
+    int best = -1, best_n = 0;
     for (int t = 0; t < tracks.num_frames(); ++t) {
         int n = 0;
         for (int f : features) n += tracks.at(f, t).has_point ? 1 : 0;
-        if (n >= min_points) return t;
+        if (n >= wanted) return t;
+        if (n > best_n) {
+            best = t;
+            best_n = n;
+        }
     }
-    return -1;
+    return best_n >= min_points ? best : -1;
 }
 
-/// Poses of the frames after `first` (all frames when first < 0) by RANSAC rigid fits of the
-/// model points onto the observed points; with `grow`, features without a model point get one
-/// from the first frame whose pose is known.
+/// Poses of the frames after `first` (step 1; all frames when first < 0) or before it (step
+/// -1) by RANSAC rigid fits of the model points onto the observed points; with `grow`, features
+/// without a model point get one from the first frame (in that order) whose pose is known.
 void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
-                const BodyPosesConfig& config, int first, bool grow,
+                const BodyPosesConfig& config, int first, int step, bool grow,
                 std::vector<std::optional<Eigen::Vector3d>>& model, RigidTrajectory& traj) {
     RigidFitConfig fit = config.fit;
     std::vector<Eigen::Vector3d> src, dst, near_src, near_dst;
     // The valid frames so far, for the constant-velocity prediction of the continuity gate.
     std::vector<int> valid_frames;
     if (first >= 0 && traj.valid[static_cast<size_t>(first)]) valid_frames.push_back(first);
-    for (int t = first + 1; t < tracks.num_frames(); ++t) {
+    for (int t = first + step; t >= 0 && t < tracks.num_frames(); t += step) {
         src.clear();
         dst.clear();
         for (size_t k = 0; k < features.size(); ++k)
@@ -53,21 +61,23 @@ void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
             // or stopped with the background (a door seen edge-on). Then the fit is redone on
             // the features the prediction explains, and the frame is dropped if that fails too.
             // The velocity over at least kVelocityBaseline frames: from consecutive noisy poses
-            // it would carry twice their noise into the prediction.
+            // it would carry twice their noise into the prediction, and the error grows with
+            // every frame extrapolated (a body seen a few features at a time lost its chain
+            // that way). Before that much history, the prediction is the last pose.
             constexpr int kVelocityBaseline = 5;
             const int t1 = valid_frames.back();
             int t0 = -1;
             for (auto it = valid_frames.rbegin(); it != valid_frames.rend(); ++it)
-                if (*it < t1) {
+                if (std::abs(t1 - *it) >= kVelocityBaseline) {
                     t0 = *it;
-                    if (t1 - *it >= kVelocityBaseline) break;
+                    break;
                 }
             const Pose& T1 = traj.T_camera_body[static_cast<size_t>(t1)];
             const Pose predicted =
                 t0 >= 0 ? interpolate(traj.T_camera_body[static_cast<size_t>(t0)], T1,
                                       1.0 + static_cast<double>(t - t1) / (t1 - t0))
                         : T1;
-            const double gap = t - t1;
+            const double gap = std::abs(t - t1);
             const auto plausible = [&](const Pose& T) {
                 return rotation_distance(T, predicted) <=
                            config.continuity_angle + config.continuity_angle_per_frame * gap &&
@@ -123,7 +133,8 @@ void refine_model(const FeatureTracks& tracks, const std::vector<int>& features,
         for (int t = 0; t < tracks.num_frames(); ++t) {
             if (!traj.valid[static_cast<size_t>(t)] || !tracks.at(features[k], t).has_point)
                 continue;
-            const Eigen::Vector3d x = T_body_camera[static_cast<size_t>(t)] * point_of(tracks, features[k], t);
+            const Eigen::Vector3d x =
+                T_body_camera[static_cast<size_t>(t)] * point_of(tracks, features[k], t);
             if ((x - *model[k]).norm() > threshold) continue;
             sum += x;
             ++n;
@@ -134,11 +145,11 @@ void refine_model(const FeatureTracks& tracks, const std::vector<int>& features,
 
 /// Share of feature f's observations that one point fixed in the body explains (within the
 /// fit's inlier threshold), -1 with fewer than min_feature_frames observations in frames where
-/// the body has a pose. `seen`: the frames in which f has a 3-D point. The point is the per-coordinate median of the observations mapped into
-/// the body frame: not the model point, because where a body's pose rests on few features (a
-/// door's first frames, before features of its own are detected) the poses follow the very
-/// feature in question. Both over at most kSampled frames evenly spread over the usable ones:
-/// the share and the median need no more.
+/// the body has a pose. `seen`: the frames in which f has a 3-D point. The point is the
+/// per-coordinate median of the observations mapped into the body frame: not the model point,
+/// because where a body's pose rests on few features (a door's first frames, before features of its
+/// own are detected) the poses follow the very feature in question. Both over at most kSampled
+/// frames evenly spread over the usable ones: the share and the median need no more.
 double explained_share(const FeatureTracks& tracks, int f, const std::vector<int>& seen,
                        const RigidTrajectory& traj, const Poses& T_body_camera,
                        const BodyPosesConfig& config, std::vector<int>& frames,
@@ -178,7 +189,9 @@ RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& 
     const int frames = tracks.num_frames();
     RigidTrajectory traj;
     for (int t = 0; t < frames; ++t) traj.push_back(Pose::Identity(), false);
-    const int ref = reference_frame(tracks, features, config.min_points);
+    const int ref =
+        reference_frame(tracks, features, std::max(config.min_reference_points, config.min_points),
+                        config.min_points);
     if (ref < 0) {
         warnings.push_back("body " + std::to_string(body) + ": never " +
                            std::to_string(config.min_points) + " features with depth in one frame");
@@ -187,7 +200,7 @@ RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& 
     if (ref > 0)
         warnings.push_back("body " + std::to_string(body) +
                            ": too few features at frame 0; frame " + std::to_string(ref) +
-                           " is its reference");
+                           " is its reference, the frames before it are fitted backwards");
 
     // Body frame: at the centroid of the features at the reference frame, camera-aligned.
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -209,7 +222,13 @@ RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& 
 
     // Forward pass (Katz 2013 Sec. IV-C): each frame's pose from the model points known so far;
     // tracks that start late join the model where the body's pose is known.
-    fit_frames(tracks, features, config, ref, true, model, traj);
+    fit_frames(tracks, features, config, ref, 1, true, model, traj);
+    // A body that comes into view a few features at a time (a lid rising out of a box) has its
+    // reference where enough of them are seen, and the frames before it are fitted backwards
+    // from it: their poses rest on the well-spread model points of the later frames, where a
+    // chain started on the first three points would be noise (a rotation off by more than the
+    // continuity gate allows) and never grow.
+    if (ref > 0) fit_frames(tracks, features, config, ref, -1, true, model, traj);
     // The model points of late tracks come from one noisy observation and one pose, and every
     // later pose leans on them; once a door is seen edge-on, only such points remain. Each
     // round re-estimates every model point as the mean of its observations mapped into the body
@@ -219,7 +238,7 @@ RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& 
         refine_model(tracks, features, traj, config.fit.inlier_threshold, model);
         RigidTrajectory refit;
         for (int t = 0; t < frames; ++t) refit.push_back(Pose::Identity(), false);
-        fit_frames(tracks, features, config, -1, false, model, refit);
+        fit_frames(tracks, features, config, -1, 1, false, model, refit);
         if (!refit.valid[static_cast<size_t>(ref)]) break;
         const Pose D = refit.T_camera_body[static_cast<size_t>(ref)].inverse() * T_ref;
         for (int t = 0; t < frames; ++t)
@@ -254,6 +273,10 @@ bool BodyPosesConfig::is_valid(std::string* why) const {
     }
     if (min_feature_frames < 1) {
         if (why) *why = "min_feature_frames must be at least 1";
+        return false;
+    }
+    if (min_reference_points < 1) {
+        if (why) *why = "min_reference_points must be at least 1";
         return false;
     }
     if (min_points < 3) {
@@ -313,9 +336,9 @@ FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector
         seen.clear();
         for (int t = 0; t < tracks.num_frames(); ++t)
             if (tracks.at(f, t).has_point) seen.push_back(t);
-        const double own = explained_share(tracks, f, seen, T_camera_body[static_cast<size_t>(b)],
-                                           T_body_camera[static_cast<size_t>(b)], config, frames,
-                                           in_body, coord);
+        const double own =
+            explained_share(tracks, f, seen, T_camera_body[static_cast<size_t>(b)],
+                            T_body_camera[static_cast<size_t>(b)], config, frames, in_body, coord);
         if (own < 0.0) continue;  // too few frames to judge
         if (b != 0) {
             // Near a hinge a still feature keeps its distances to the door's features for a

@@ -2,14 +2,13 @@
 // plus the no-articulation and bad-input cases. Errors use the docs/eval.md definitions: axis
 // angle error acos(|a . b|); revolute axis position error = distance of the estimated axis
 // line from the true axis point nearest the moving body.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-
 #include <tuple>
 
 #include "articulate/io/frame_source.hpp"
@@ -40,7 +39,8 @@ double line_distance_at(const Joint& truth, const Joint& est, const Eigen::Vecto
 const Joint* largest_child_joint(const KinematicModel& m, JointType type) {
     const Joint* best = nullptr;
     for (const Joint& j : m.joints)
-        if (j.type == type && j.parent == 0 && (!best || m.body(j.child)->num_features > m.body(best->child)->num_features))
+        if (j.type == type && j.parent == 0 &&
+            (!best || m.body(j.child)->num_features > m.body(best->child)->num_features))
             best = &j;
     return best;
 }
@@ -58,14 +58,15 @@ struct Scene {
     std::unique_ptr<DefaultRun> run;  ///< made on first use by default_run
 };
 
-/// Each scene is simulated once per test binary run.
-Scene& simulated(const std::string& name) {
-    static std::map<std::string, std::unique_ptr<Scene>> scenes;
-    auto& s = scenes[name];
+/// Each scene is simulated once per test binary run (and seed).
+Scene& simulated(const std::string& name, int seed = 1) {
+    static std::map<std::pair<std::string, int>, std::unique_ptr<Scene>> scenes;
+    auto& s = scenes[{name, seed}];
     if (!s) {
         s = std::make_unique<Scene>();
         s->seq = s->dir / name;
-        const auto r = run_cli({"simulate", name, "--out", s->seq.string(), "--seed", "1"});
+        const auto r =
+            run_cli({"simulate", name, "--out", s->seq.string(), "--seed", std::to_string(seed)});
         EXPECT_EQ(r.exit_code, 0) << r.err;
         s->truth = io::read_model_json(s->seq / "ground_truth.json");
     }
@@ -107,12 +108,14 @@ TEST(CliRun, DoorIsOneRevoluteJointWithinBounds) {
     ASSERT_NE(est, nullptr) << r.out;
     EXPECT_EQ(est->parent, 0);
     const double angle = axis_angle_deg(gt.axis, est->axis);
-    const Eigen::Vector3d centroid = door.truth.body(gt.child)->trajectory.T_camera_body[0].translation();
+    const Eigen::Vector3d centroid =
+        door.truth.body(gt.child)->trajectory.T_camera_body[0].translation();
     const double position = line_distance_at(gt, *est, centroid);
-    std::printf("door: %zu bodies, joint 0-%d (%d features), axis angle error %.3f deg, axis "
-                "position error %.4f m\n%s",
-                m.bodies.size(), est->child, m.body(est->child)->num_features, angle, position,
-                r.out.c_str());
+    std::printf(
+        "door: %zu bodies, joint 0-%d (%d features), axis angle error %.3f deg, axis "
+        "position error %.4f m\n%s",
+        m.bodies.size(), est->child, m.body(est->child)->num_features, angle, position,
+        r.out.c_str());
     EXPECT_LT(angle, 2.0);
     // The axis lies along the hinge, not across the door (0.8 m wide); the 1 cm target, as eval
     // scores it: DoorHingeWithinOneCentimetreAndItsAngleTracked.
@@ -136,10 +139,11 @@ TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
     ASSERT_EQ(j["joints"].size(), 1u) << e.out;
     const nlohmann::json& joint = j["joints"][0];
     ASSERT_EQ(joint["estimated_type"], "revolute") << e.out;
-    std::printf("door: axis angle error %.3f deg, axis position error %.4f m, angle RMSE %.2f "
-                "deg (eval)\n",
-                joint["axis_angle_error_deg"].get<double>(),
-                joint["axis_position_error_m"].get<double>(), joint["value_rmse"].get<double>());
+    std::printf(
+        "door: axis angle error %.3f deg, axis position error %.4f m, angle RMSE %.2f "
+        "deg (eval)\n",
+        joint["axis_angle_error_deg"].get<double>(), joint["axis_position_error_m"].get<double>(),
+        joint["value_rmse"].get<double>());
     EXPECT_LT(joint["axis_angle_error_deg"].get<double>(), 2.0);
     EXPECT_LT(joint["axis_position_error_m"].get<double>(), 0.01);
     EXPECT_EQ(joint["value_frames"].get<int>(), door.truth.num_frames());
@@ -175,6 +179,87 @@ TEST(CliRun, DrawersArePrismaticAlongTheTrueAxis) {
     std::printf("drawers: %zu bodies (truth %zu)\n", m.bodies.size(), drawers.truth.bodies.size());
     EXPECT_EQ(m.bodies.size(), drawers.truth.bodies.size()) << r.out;
     EXPECT_EQ(prismatic, 2) << r.out;
+}
+
+/// `articulate eval RUN SEQUENCE --json` of the scene's default run.
+nlohmann::json eval_default_run(Scene& scene) {
+    const DefaultRun& r = default_run(scene);
+    EXPECT_EQ(r.cli.exit_code, 0) << r.cli.err;
+    TempDir out;
+    const auto e = run_cli(
+        {"eval", r.dir.string(), scene.seq.string(), "--json", (out / "eval.json").string()});
+    EXPECT_EQ(e.exit_code, 0) << e.err;
+    return nlohmann::json::parse(test::read_text(out / "eval.json"));
+}
+
+/// The eval entry of the (last) true revolute joint, or null.
+const nlohmann::json* true_revolute_joint(const nlohmann::json& eval) {
+    const nlohmann::json* found = nullptr;
+    for (const auto& joint : eval["joints"])
+        if (joint["true_type"] == "revolute") found = &joint;
+    return found;
+}
+
+// The box's lid rises into view a few features at a time behind the arm (seed 3: three of
+// them by frame 30, 25 by frame 45). The lid's poses start where six are seen and the frames
+// before are fitted backwards; its hinge then meets the target (2 deg, 1 cm; measured 0.45
+// deg, 1.3 mm). Before, the chain started on the first three points had a pose in 1 of 60
+// frames and the circles gave 2.1 deg, 14 mm.
+TEST(CliRun, OccludedBoxLidSeenLateHingeWithinTarget) {
+    Scene& box = simulated("box_occluded", 3);
+    const nlohmann::json j = eval_default_run(box);
+    const nlohmann::json* lid = true_revolute_joint(j);
+    ASSERT_NE(lid, nullptr) << j.dump();
+    ASSERT_EQ((*lid)["estimated_type"], "revolute") << j.dump();
+    std::printf("box lid (seed 3): axis angle error %.3f deg, axis position error %.4f m\n",
+                (*lid)["axis_angle_error_deg"].get<double>(),
+                (*lid)["axis_position_error_m"].get<double>());
+    EXPECT_LT((*lid)["axis_angle_error_deg"].get<double>(), 2.0);
+    EXPECT_LT((*lid)["axis_position_error_m"].get<double>(), 0.01);
+}
+
+// The laptop: a dark, weakly textured lid of 16-20 features, most of them detected only once
+// it rises. Stated bounds, not the target: at this seed the lid's hinge measured 4.0 deg and
+// 11.8 mm (BENCHMARK.md: 0.3-1.4 deg and 3.4-6.8 mm at seeds 2-5).
+TEST(CliRun, LaptopLidIsRevoluteNearItsHinge) {
+    Scene& laptop = simulated("laptop");
+    const nlohmann::json j = eval_default_run(laptop);
+    const nlohmann::json* lid = true_revolute_joint(j);
+    ASSERT_NE(lid, nullptr) << j.dump();
+    ASSERT_EQ((*lid)["estimated_type"], "revolute") << j.dump();
+    std::printf("laptop lid: axis angle error %.3f deg, axis position error %.4f m\n",
+                (*lid)["axis_angle_error_deg"].get<double>(),
+                (*lid)["axis_position_error_m"].get<double>());
+    EXPECT_LT((*lid)["axis_angle_error_deg"].get<double>(), 6.0);
+    EXPECT_LT((*lid)["axis_position_error_m"].get<double>(), 0.02);
+}
+
+/// The direction in which the true body `b` travels from the first to the last frame.
+Eigen::Vector3d travel_direction(const KinematicModel& truth, int b) {
+    const RigidTrajectory& T = truth.body(b)->trajectory;
+    return (T.T_camera_body.back().translation() - T.T_camera_body.front().translation())
+        .normalized();
+}
+
+// The truck pushed along the table (a free body in the truth) and the book slid before its
+// cover opens: each is found as a moving body that slides along the true direction of travel
+// (a straight push is a prismatic joint to the data). Their wheels and cover are not separated
+// yet (BENCHMARK.md: the wheels' dark faces give 4-8 tracks, fewer than a body needs; the
+// cover's features are lost as it turns edge-on).
+TEST(CliRun, PushedTruckAndSlidBookMoveAlongTheirTrueDirection) {
+    for (const char* name : {"truck", "book"}) {
+        Scene& scene = simulated(name);
+        const DefaultRun& r = default_run(scene);
+        ASSERT_EQ(r.cli.exit_code, 0) << r.cli.err;
+        const KinematicModel m = io::read_model_json(r.dir / "model.json");
+        const Joint* slide = largest_child_joint(m, JointType::Prismatic);
+        ASSERT_NE(slide, nullptr) << name << "\n" << r.cli.out;
+        const double angle = axis_angle_deg(slide->axis, travel_direction(scene.truth, 1));
+        std::printf("%s: %zu bodies (truth %zu), slide axis %.2f deg off the travel\n", name,
+                    m.bodies.size(), scene.truth.bodies.size(), angle);
+        EXPECT_LT(angle, 3.0) << name;
+        EXPECT_GE(m.body(slide->child)->num_features, 14) << name;
+    }
 }
 
 TEST(CliRun, SiftModeRunsThroughAnOccludingArm) {
@@ -261,7 +346,8 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
     EXPECT_NE(r.err.find("missing"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "res"));
 
-    r = run_cli({"run", (dir / "missing").string(), "--out", (dir / "res").string(), "--tracker", "orb"});
+    r = run_cli(
+        {"run", (dir / "missing").string(), "--out", (dir / "res").string(), "--tracker", "orb"});
     EXPECT_EQ(r.exit_code, 2);
 
     // RGB only: the method needs depth.
@@ -281,7 +367,8 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
     EXPECT_NE(r.err.find("depth"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "res"));
 
-    r = run_cli({"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), "--epsilon", "-1"});
+    r = run_cli(
+        {"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), "--epsilon", "-1"});
     EXPECT_EQ(r.exit_code, 2) << r.err;
     for (const auto& [option, value, named] :
          {std::tuple{"--detection-grid", "0", "detection_grid"},
@@ -289,8 +376,8 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
           std::tuple{"--trim-before-loss", "-1", "trim_before_loss"},
           std::tuple{"--epsilon-reference-depth", "-2", "epsilon_reference_depth"},
           std::tuple{"--min-feature-inlier-share", "1.5", "min_feature_inlier_share"}}) {
-        r = run_cli({"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), option,
-                     value});
+        r = run_cli(
+            {"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), option, value});
         EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;
         EXPECT_NE(r.err.find(named), std::string::npos) << r.err;
         EXPECT_FALSE(fs::exists(dir / "res"));

@@ -207,6 +207,32 @@ TEST(BodyPoses, BodyUnseenAtFrameZeroUsesLaterReference) {
     EXPECT_EQ(r.warnings.size(), 2u);
 }
 
+// A body of which only 4 features are seen in frames 0-5 (a lid rising into view): its
+// reference is frame 6, where it shows min_reference_points (6) or more, and frames 0-5 are
+// fitted backwards from the model points found there; every pose is the exact motion.
+TEST(BodyPoses, ReferenceWhereEnoughFeaturesAreSeenAndEarlierFramesFittedBackwards) {
+    Scene s = make_scene(12);
+    for (int i = 24; i < 42; ++i)
+        for (int t = 0; t < 6; ++t) s.tracks.at(i, t) = TrackObservation{};
+    const BodyPosesResult r = estimate_body_poses(s.tracks, s.labels, 2, BodyPosesConfig{});
+    const RigidTrajectory& T1 = r.T_camera_body[1];
+    // The body frame at the centroid of the features seen at frame 6.
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int i = 20; i < 40; ++i) c += s.tracks.at(i, 6).point.cast<double>();
+    c += s.tracks.at(41, 6).point.cast<double>();
+    c /= 21.0;
+    EXPECT_LT((T1.T_camera_body[6].translation() - c).norm(), 1e-6);
+    for (int t = 0; t < 12; ++t) {
+        ASSERT_TRUE(T1.valid[static_cast<size_t>(t)]) << t;
+        const Pose M = T1.T_camera_body[static_cast<size_t>(t)] * T1.T_camera_body[6].inverse();
+        const Pose truth = s.motion[static_cast<size_t>(t)] * s.motion[6].inverse();
+        EXPECT_LT(translation_distance(M, truth), 1e-5) << t;
+        EXPECT_LT(rotation_distance(M, truth), 1e-5) << t;
+    }
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_NE(r.warnings[0].find("frame 6 is its reference"), std::string::npos) << r.warnings[0];
+}
+
 TEST(BodyPoses, AssignmentGivesStillFeaturesBackAndDropsSlidingOnes) {
     // The exact labels are the oracle: feature 5 is still but labelled with the moving body
     // (clustered with a door near its hinge), feature 25 moves with body 1
@@ -214,7 +240,8 @@ TEST(BodyPoses, AssignmentGivesStillFeaturesBackAndDropsSlidingOnes) {
     // edge): the body explains it in 11 or 12 of its 30 frames, under half.
     Scene s = make_scene(30);
     s.labels[5] = 1;
-    for (int t = 10; t < 30; ++t) s.tracks.at(25, t).point += Eigen::Vector3f(0.01f * (t - 9), 0, 0);
+    for (int t = 10; t < 30; ++t)
+        s.tracks.at(25, t).point += Eigen::Vector3f(0.01f * (t - 9), 0, 0);
     const BodyPosesConfig config;
     const BodyPosesResult poses = estimate_body_poses(s.tracks, s.labels, 2, config);
     const FeatureAssignment a = assign_features(s.tracks, s.labels, poses.T_camera_body, config);

@@ -14,6 +14,10 @@ namespace articulate::motion {
 struct BodyPosesConfig {
     RigidFitConfig fit;
     int min_points = 3;  ///< features with a 3-D point needed to estimate a pose in a frame
+    /// The body frame is set at the first frame with this many features with a 3-D point (or,
+    /// if none has, the first with the most); the frames before it are fitted backwards. Three
+    /// points a few centimetres apart fix a rotation only to about 10 deg under Kinect noise.
+    int min_reference_points = 6;
     /// Rounds of re-estimating the model points from all their observations and every pose
     /// from those (0 = the single forward pass of Katz 2013). Each round costs one more pass
     /// of rigid fits; it helps where tracks hand over to later ones (a door turning edge-on).
@@ -55,8 +59,9 @@ struct BodyPosesResult {
 
 /// labels[f] = body of feature f (0 = static, -1 = unassigned and ignored); bodies 0..num_bodies-1.
 /// A feature first seen after frame 0 joins its body's model points at the first frame where the
-/// body's pose is known, so tracks that start late still contribute. When a body has too few
-/// points at frame 0, its first frame with enough points is the reference (a warning says so).
+/// body's pose is known, so tracks that start late still contribute. When a body has fewer than
+/// min_reference_points at frame 0, its first frame with that many is the reference and the
+/// frames before it are fitted backwards from it (a warning says so).
 struct FeatureAssignment {
     std::vector<int> labels;  ///< per feature, as the input with the changes below
     int num_to_static = 0;    ///< moved to the static body 0, which explains them as well
