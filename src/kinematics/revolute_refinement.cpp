@@ -28,9 +28,9 @@ struct Obs {
 // points x_i eliminated by their 3x3 blocks (Schur complement), so that each step solves only
 // for the axis and the angles. Ceres solves the same problem (the coaxial-circle refinement
 // uses it), and was measured here first: 1.3 ms for 120 observations and 5 iterations, 5 ms
-// for 550, most of it Ceres' preprocessing and Schur solver per problem, against the 3 ms
-// budget of the whole joint stage (BENCHMARK.md); the structure below needs a few microseconds
-// per iteration.
+// for 550 and 10, most of it Ceres' preprocessing and Schur solver per problem, against the
+// 3 ms budget of clustering and joints together (BENCHMARK.md); the structure below takes
+// about 35 us an iteration at 260 observations.
 RevoluteRefinement refine_revolute(const std::vector<std::vector<Eigen::Vector3d>>& points,
                                    const std::vector<std::vector<int>>& frames,
                                    const std::vector<double>& angles, const AxisLine& initial,
