@@ -350,14 +350,8 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
     // frames the child moved) the circles' axis stays.
     const auto [lo, hi] = std::minmax_element(result.values.begin(), result.values.end());
     if (*hi - *lo < config.min_rotation_for_poses) return;
-    std::vector<Traj> points;
-    std::vector<std::vector<int>> frames;
-    for (const detail::KeyTrajectory& k : d.key) {
-        points.push_back(k.points);
-        frames.push_back(k.frames);
-    }
     const detail::RevoluteRefinement r = detail::refine_revolute(
-        points, frames, result.values, {result.axis, result.origin}, config.noise_sigma,
+        d.key, result.values, {result.axis, result.origin}, config.noise_sigma,
         config.inlier_threshold / config.noise_sigma, config.max_hinge_observations);
     if (!r.ok) return;
     set_geometry(result, r.axis.direction, r.axis.point, d, poses);
@@ -413,23 +407,20 @@ TrajectoryChoice choose_trajectories(const std::vector<int>& valid_frames,
 
 JointFitResult fit_joint_chosen(const std::vector<Traj>& chosen, const TrajectoryChoice& choice,
                                 int frames, const RigidTrajectory& T_parent_child,
-                                const JointFitConfig& config) {
+                                const JointFitConfig& config, Data* keep) {
     std::vector<const Traj*> trajs;
     for (const Traj& t : chosen) trajs.push_back(&t);
-    const Data d = config.is_valid()
-                       ? keyframe_data(std::move(trajs), choice.centroid, frames, config)
-                       : Data{};
-    return fit(d, &T_parent_child, config);
+    Data d = config.is_valid() ? keyframe_data(std::move(trajs), choice.centroid, frames, config)
+                               : Data{};
+    JointFitResult result = fit(d, &T_parent_child, config);
+    if (keep) *keep = std::move(d);
+    return result;
 }
 
-void refine_joint_chosen(const std::vector<Traj>& chosen, const TrajectoryChoice& choice,
-                         int frames, const RigidTrajectory& T_parent_child,
+void refine_joint_chosen(const Data& data, const RigidTrajectory& T_parent_child,
                          const JointFitConfig& config, JointFitResult& result) {
-    if (!result.ok || result.type != JointType::Revolute || !config.is_valid()) return;
-    std::vector<const Traj*> trajs;
-    for (const Traj& t : chosen) trajs.push_back(&t);
-    const Data d = keyframe_data(std::move(trajs), choice.centroid, frames, config);
-    refine(d, &T_parent_child, config, result);
+    if (!config.is_valid()) return;
+    refine(data, &T_parent_child, config, result);
 }
 
 }  // namespace detail

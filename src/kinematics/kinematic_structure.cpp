@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 
 #include "trajectory_choice.hpp"
 
@@ -57,6 +58,8 @@ FrameBits observed_frames(const FeatureTracks& tracks, const std::vector<int>& f
 struct ChildInParent {
     std::vector<Traj> chosen;
     detail::TrajectoryChoice choice;
+    detail::Data data;         ///< the fit's keyframes (pointing into `chosen`)
+    RigidTrajectory relative;  ///< T_parent_child
 };
 
 ChildInParent child_in_parent(const FeatureTracks& tracks, const std::vector<int>& child_features,
@@ -99,7 +102,10 @@ ChildInParent child_in_parent(const FeatureTracks& tracks, const std::vector<int
             }
         chosen.push_back(std::move(traj));
     }
-    return {std::move(chosen), choice};
+    ChildInParent out;
+    out.chosen = std::move(chosen);
+    out.choice = choice;
+    return out;
 }
 
 RigidTrajectory relative_poses(const RigidTrajectory& T_camera_parent,
@@ -196,7 +202,7 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
     // Joint hypotheses, fitted on demand per ordered (parent, child) pair.
     std::map<std::pair<int, int>, size_t> fitted;
     std::map<int, FrameBits> observed;  // per child body, computed on demand
-    std::map<std::pair<int, int>, ChildInParent> revolute_inputs;  // of the revolute pairs
+    std::map<std::pair<int, int>, std::unique_ptr<ChildInParent>> revolute_inputs;
     auto fit_pair = [&](int parent, int child) -> const JointFitResult& {
         const auto key = std::make_pair(parent, child);
         if (auto it = fitted.find(key); it != fitted.end()) return result.pairs[it->second];
@@ -206,10 +212,13 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
         auto seen = observed.find(child);
         if (seen == observed.end())
             seen = observed.emplace(child, observed_frames(tracks, features)).first;
-        ChildInParent in_parent = child_in_parent(tracks, features, seen->second, Tp, config.joint);
-        result.pairs.push_back(detail::fit_joint_chosen(in_parent.chosen, in_parent.choice,
-                                                        tracks.num_frames(), relative_poses(Tp, Tc),
-                                                        config.joint));
+        // On the heap: the kept keyframe data points into its trajectories.
+        auto in_parent = std::make_unique<ChildInParent>(
+            child_in_parent(tracks, features, seen->second, Tp, config.joint));
+        in_parent->relative = relative_poses(Tp, Tc);
+        result.pairs.push_back(detail::fit_joint_chosen(in_parent->chosen, in_parent->choice,
+                                                        tracks.num_frames(), in_parent->relative,
+                                                        config.joint, &in_parent->data));
         // Kept for the refinement, should the joint enter the tree.
         if (result.pairs.back().type == JointType::Revolute)
             revolute_inputs.emplace(key, std::move(in_parent));
@@ -274,11 +283,8 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
             // the rest of a pair's fit); the tree was chosen on the fits without it.
             if (const auto in = revolute_inputs.find({best_u, best_v});
                 in != revolute_inputs.end() && r.type == JointType::Revolute)
-                detail::refine_joint_chosen(
-                    in->second.chosen, in->second.choice, tracks.num_frames(),
-                    relative_poses(T_camera_body[static_cast<size_t>(best_u)],
-                                   T_camera_body[static_cast<size_t>(best_v)]),
-                    config.joint, r);
+                detail::refine_joint_chosen(in->second->data, in->second->relative, config.joint,
+                                            r);
             result.model.joints.push_back(
                 to_model_joint(best_u, best_v, r, T_camera_body[static_cast<size_t>(best_u)]));
         } else {

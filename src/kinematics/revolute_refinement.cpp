@@ -4,7 +4,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 namespace articulate::kinematics::detail {
 
@@ -15,7 +14,6 @@ namespace {
 struct Obs {
     size_t traj;
     int slot;
-    double* theta;
     Eigen::Vector3d y;
 };
 
@@ -31,71 +29,82 @@ struct Obs {
 // for 550 and 10, most of it Ceres' preprocessing and Schur solver per problem, against the
 // 3 ms budget of clustering and joints together (BENCHMARK.md); the structure below takes
 // about 35 us an iteration at 260 observations.
-RevoluteRefinement refine_revolute(const std::vector<std::vector<Eigen::Vector3d>>& points,
-                                   const std::vector<std::vector<int>>& frames,
+RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectories,
                                    const std::vector<double>& angles, const AxisLine& initial,
                                    double noise_sigma, double loss_scale, int max_observations) {
     RevoluteRefinement out;
     out.axis = initial;
     const Eigen::Vector3d a0 = initial.direction.normalized();
     const Eigen::Vector3d p0 = initial.point;
-    if (points.size() != frames.size() || points.size() < 3 || !a0.allFinite() || !p0.allFinite() ||
-        !(noise_sigma > 0.0) || !(loss_scale > 0.0))
+    if (trajectories.size() < 3 || !a0.allFinite() || !p0.allFinite() || !(noise_sigma > 0.0) ||
+        !(loss_scale > 0.0))
         return out;
     Eigen::Matrix<double, 3, 2> uv;
     uv.col(0) = a0.unitOrthogonal();
     uv.col(1) = a0.cross(uv.col(0));
 
     // Frames with observations and a starting angle; at most max_observations, from every
-    // stride-th frame, so that the frames kept still span the whole motion.
-    std::map<int, int> per_frame;
-    for (size_t i = 0; i < points.size(); ++i) {
-        if (points[i].size() != frames[i].size()) return out;
-        for (size_t j = 0; j < points[i].size(); ++j) {
-            const int f = frames[i][j];
-            if (f >= 0 && f < static_cast<int>(angles.size()) && points[i][j].allFinite() &&
+    // stride-th frame, so that the frames kept still span the whole motion. (Tables indexed by
+    // frame rather than maps: this runs for every revolute joint of the tree.)
+    const int F = static_cast<int>(angles.size());
+    std::vector<int> per_frame(static_cast<size_t>(F), 0);
+    for (const KeyTrajectory& t : trajectories) {
+        if (t.points.size() != t.frames.size()) return out;
+        for (size_t j = 0; j < t.points.size(); ++j) {
+            const int f = t.frames[j];
+            if (f >= 0 && f < F && t.points[j].allFinite() &&
                 std::isfinite(angles[static_cast<size_t>(f)]))
-                ++per_frame[f];
+                ++per_frame[static_cast<size_t>(f)];
         }
     }
+    std::vector<int> used_frames;
     int total = 0;
-    for (const auto& [f, n] : per_frame) total += n;
-    if (per_frame.size() < 3 || total < 12) return out;
+    for (int f = 0; f < F; ++f)
+        if (per_frame[static_cast<size_t>(f)] > 0) {
+            used_frames.push_back(f);
+            total += per_frame[static_cast<size_t>(f)];
+        }
+    if (used_frames.size() < 3 || total < 12) return out;
     const int cap = std::max(max_observations, 12);
     const size_t stride = static_cast<size_t>((total + cap - 1) / cap);
     if (stride > 1) {
-        std::map<int, int> kept;
-        size_t k = 0;
-        for (const auto& [f, n] : per_frame)
-            if (k++ % stride == 0) kept.emplace(f, n);
-        if (kept.size() >= 3) per_frame = std::move(kept);
+        std::vector<int> kept;
+        for (size_t k = 0; k < used_frames.size(); k += stride) kept.push_back(used_frames[k]);
+        if (kept.size() >= 3) used_frames = std::move(kept);
     }
-    int anchor = per_frame.begin()->first;
-    for (const auto& [f, n] : per_frame)
-        if (n > per_frame[anchor]) anchor = f;
-    std::map<int, double> theta;  // ordered: the same input gives the same problem
-    std::map<int, int> slot;
-    for (const auto& [f, n] : per_frame) {
-        theta[f] = angles[static_cast<size_t>(f)];
-        if (f != anchor) slot.emplace(f, static_cast<int>(slot.size()));
+    // The common offset of the angles is free (it turns every x with it): the best-observed
+    // frame keeps its angle.
+    int anchor = used_frames.front();
+    for (int f : used_frames)
+        if (per_frame[static_cast<size_t>(f)] > per_frame[static_cast<size_t>(anchor)]) anchor = f;
+    const double anchor_angle = angles[static_cast<size_t>(anchor)];
+    std::vector<int> slot(static_cast<size_t>(F), -2);  // -2 unused, -1 the anchor, else slot
+    std::vector<Eigen::Matrix3d> back(static_cast<size_t>(F));  // turns frame f back to angle 0
+    int K = 0;
+    for (int f : used_frames) {
+        slot[static_cast<size_t>(f)] = f == anchor ? -1 : K++;
+        back[static_cast<size_t>(f)] =
+            Eigen::AngleAxisd(-angles[static_cast<size_t>(f)], a0).toRotationMatrix();
     }
-    const int K = static_cast<int>(slot.size());
     const int G = 4 + K;  // axis tangent (2), axis offset (2), the free angles
 
     // Observations, and each trajectory's point at angle 0: its observations turned back.
     std::vector<Obs> obs;
-    const size_t N = points.size();
+    obs.reserve(static_cast<size_t>(total));
+    const size_t N = trajectories.size();
     std::vector<Eigen::Vector3d> x(N, Eigen::Vector3d::Zero());
     std::vector<int> count(N, 0);
-    for (size_t i = 0; i < N; ++i)
-        for (size_t j = 0; j < points[i].size(); ++j) {
-            const auto it = theta.find(frames[i][j]);
-            if (it == theta.end() || !points[i][j].allFinite()) continue;
-            const auto s = slot.find(it->first);
-            obs.push_back({i, s == slot.end() ? -1 : s->second, &it->second, points[i][j]});
-            x[i] += p0 + Eigen::AngleAxisd(-it->second, a0) * (points[i][j] - p0);
+    for (size_t i = 0; i < N; ++i) {
+        const KeyTrajectory& t = trajectories[i];
+        for (size_t j = 0; j < t.points.size(); ++j) {
+            const int f = t.frames[j];
+            if (f < 0 || f >= F || slot[static_cast<size_t>(f)] == -2 || !t.points[j].allFinite())
+                continue;
+            obs.push_back({i, slot[static_cast<size_t>(f)], t.points[j]});
+            x[i] += p0 + back[static_cast<size_t>(f)] * (t.points[j] - p0);
             ++count[i];
         }
+    }
     for (size_t i = 0; i < N; ++i)
         if (count[i] > 0) x[i] /= count[i];
 
@@ -107,7 +116,9 @@ RevoluteRefinement refine_revolute(const std::vector<std::vector<Eigen::Vector3d
     Eigen::Vector3d a = a0;
     Eigen::Vector2d ab = Eigen::Vector2d::Zero();
     std::vector<double> th(static_cast<size_t>(K));
-    for (const auto& [f, s] : slot) th[static_cast<size_t>(s)] = theta[f];
+    for (int f : used_frames)
+        if (slot[static_cast<size_t>(f)] >= 0)
+            th[static_cast<size_t>(slot[static_cast<size_t>(f)])] = angles[static_cast<size_t>(f)];
     const double inv_sigma = 1.0 / noise_sigma, s2 = inv_sigma * inv_sigma,
                  c2 = loss_scale * loss_scale;
     // One rotation per frame, not per observation: slot k at index k, the anchor at index K.
@@ -115,7 +126,7 @@ RevoluteRefinement refine_revolute(const std::vector<std::vector<Eigen::Vector3d
     std::vector<double> cos_of(static_cast<size_t>(K) + 1), sin_of(static_cast<size_t>(K) + 1);
     const auto rotations = [&](const Eigen::Vector3d& axis, const std::vector<double>& angles_now) {
         for (int k = 0; k <= K; ++k) {
-            const double t = k < K ? angles_now[static_cast<size_t>(k)] : theta[anchor];
+            const double t = k < K ? angles_now[static_cast<size_t>(k)] : anchor_angle;
             R[static_cast<size_t>(k)] = Eigen::AngleAxisd(t, axis).toRotationMatrix();
             cos_of[static_cast<size_t>(k)] = std::cos(t);
             sin_of[static_cast<size_t>(k)] = std::sin(t);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "coaxial_circles.hpp"
+#include "joint_hypotheses.hpp"
 
 namespace articulate::kinematics::detail {
 
@@ -24,12 +25,11 @@ struct RevoluteRefinement {
     int num_discounted = 0;
 };
 
-/// points[i][j] is trajectory i at frame frames[i][j]; angles[f] the initial joint angle at
-/// frame f [rad] (about initial.direction, any common offset). noise_sigma [m] scales the
+/// trajectories: the child's points at keyframes; angles[f] the initial joint angle at frame f
+/// [rad] (about initial.direction, any common offset). noise_sigma [m] scales the
 /// residuals, loss_scale (in sigmas) is the Cauchy loss's scale. At most max_observations
 /// are used: the observations of evenly spaced frames.
-RevoluteRefinement refine_revolute(const std::vector<std::vector<Eigen::Vector3d>>& points,
-                                   const std::vector<std::vector<int>>& frames,
+RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectories,
                                    const std::vector<double>& angles, const AxisLine& initial,
                                    double noise_sigma, double loss_scale, int max_observations);
 

@@ -9,6 +9,7 @@
 
 #include "articulate/core/trajectory.hpp"
 #include "articulate/kinematics/joint_fit.hpp"
+#include "joint_hypotheses.hpp"
 
 namespace articulate::kinematics::detail {
 
@@ -24,18 +25,18 @@ TrajectoryChoice choose_trajectories(const std::vector<int>& valid_frames,
                                      const JointFitConfig& config);
 
 /// fit_joint with the poses, on the chosen trajectories only: chosen[k] is trajectory
-/// choice.indices[k] in full (`frames` entries). Same result as fit_joint on all of them.
+/// choice.indices[k] in full (`frames` entries). Same result as fit_joint on all of them,
+/// before fit_joint's revolute refinement. `keep`: the keyframe data of the fit, for
+/// refine_joint_chosen (it points into `chosen`, which must outlive it).
 JointFitResult fit_joint_chosen(const std::vector<std::vector<Eigen::Vector3d>>& chosen,
                                 const TrajectoryChoice& choice, int frames,
-                                const RigidTrajectory& T_parent_child,
-                                const JointFitConfig& config);
+                                const RigidTrajectory& T_parent_child, const JointFitConfig& config,
+                                Data* keep = nullptr);
 
 /// The revolute axis of a fit_joint_chosen result refined from the same trajectories under the
 /// hinge constraint (what fit_joint does after its fit); other types are left as they are.
 /// Separate, so that estimate_kinematics refines only the joints of its tree.
-void refine_joint_chosen(const std::vector<std::vector<Eigen::Vector3d>>& chosen,
-                         const TrajectoryChoice& choice, int frames,
-                         const RigidTrajectory& T_parent_child, const JointFitConfig& config,
-                         JointFitResult& result);
+void refine_joint_chosen(const Data& data, const RigidTrajectory& T_parent_child,
+                         const JointFitConfig& config, JointFitResult& result);
 
 }  // namespace articulate::kinematics::detail

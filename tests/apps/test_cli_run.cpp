@@ -220,7 +220,7 @@ TEST(CliRun, OccludedBoxLidSeenLateHingeWithinTarget) {
 
 // The laptop: a dark, weakly textured lid of 16-20 features, most of them detected only once
 // it rises. Stated bounds, not the target: at this seed the lid's hinge measured 4.0 deg and
-// 11.8 mm (BENCHMARK.md: 0.3-1.4 deg and 3.4-6.8 mm at seeds 2-5).
+// 11.8 mm (BENCHMARK.md: 0.3-1.4 deg and 3.4-6.0 mm at seeds 2-5).
 TEST(CliRun, LaptopLidIsRevoluteNearItsHinge) {
     Scene& laptop = simulated("laptop");
     const nlohmann::json j = eval_default_run(laptop);
