@@ -93,7 +93,6 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
     obs.reserve(static_cast<size_t>(total));
     const size_t N = trajectories.size();
     std::vector<Eigen::Vector3d> x(N, Eigen::Vector3d::Zero());
-    std::vector<int> count(N, 0);
     for (size_t i = 0; i < N; ++i) {
         const KeyTrajectory& t = trajectories[i];
         for (size_t j = 0; j < t.points.size(); ++j) {
@@ -102,16 +101,14 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
                 continue;
             obs.push_back({i, slot[static_cast<size_t>(f)], t.points[j]});
             x[i] += p0 + back[static_cast<size_t>(f)] * (t.points[j] - p0);
-            ++count[i];
         }
     }
-    for (size_t i = 0; i < N; ++i)
-        if (count[i] > 0) x[i] /= count[i];
-
     // Observations are grouped by trajectory: obs[first[i] .. first[i + 1]) are trajectory i's.
     std::vector<size_t> first(N + 1, 0);
     for (const Obs& o : obs) ++first[o.traj + 1];
     for (size_t i = 0; i < N; ++i) first[i + 1] += first[i];
+    for (size_t i = 0; i < N; ++i)
+        if (first[i + 1] > first[i]) x[i] /= static_cast<double>(first[i + 1] - first[i]);
 
     Eigen::Vector3d a = a0;
     Eigen::Vector2d ab = Eigen::Vector2d::Zero();
@@ -216,7 +213,7 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
             for (int k = 0; k < G; ++k) S(k, k) += lambda * std::max(Hgg(k, k), 1e-6);
             rhs = bg;
             for (size_t i = 0; i < N; ++i) {
-                if (count[i] == 0 || !(h[i] > 0.0)) continue;
+                if (first[i + 1] == first[i] || !(h[i] > 0.0)) continue;
                 const double inv_h = 1.0 / (h[i] * (1.0 + lambda));
                 S.topLeftCorner<4, 4>().noalias() -= inv_h * (A[i].transpose() * A[i]);
                 rhs.head<4>().noalias() -= inv_h * (A[i].transpose() * bx[i]);
@@ -243,7 +240,7 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
             for (int k = 0; k < K; ++k) th_new[static_cast<size_t>(k)] += dg(4 + k);
             std::vector<Eigen::Vector3d> x_new = x;
             for (size_t i = 0; i < N; ++i) {
-                if (count[i] == 0 || !(h[i] > 0.0)) continue;
+                if (first[i + 1] == first[i] || !(h[i] > 0.0)) continue;
                 Eigen::Vector3d g = bx[i] + A[i] * dg.head<4>();
                 for (size_t u = first[i]; u < first[i + 1]; ++u)
                     if (obs[u].slot >= 0) g += col[u] * dg(4 + obs[u].slot);

@@ -257,32 +257,20 @@ RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& 
 }  // namespace
 
 bool BodyPosesConfig::is_valid(std::string* why) const {
+    auto fail = [why](const char* m) {
+        if (why) *why = m;
+        return false;
+    };
     if (!fit.is_valid(why)) return false;
     if (!(continuity_angle >= 0.0 && continuity_angle_per_frame >= 0.0 &&
-          continuity_translation >= 0.0 && continuity_translation_per_frame >= 0.0)) {
-        if (why) *why = "the continuity gate's angles and translations must be >= 0";
-        return false;
-    }
-    if (refine_rounds < 0) {
-        if (why) *why = "refine_rounds must be >= 0";
-        return false;
-    }
-    if (!(min_feature_inlier_share >= 0.0 && min_feature_inlier_share <= 1.0)) {
-        if (why) *why = "min_feature_inlier_share must lie in [0, 1]";
-        return false;
-    }
-    if (min_feature_frames < 1) {
-        if (why) *why = "min_feature_frames must be at least 1";
-        return false;
-    }
-    if (min_reference_points < 1) {
-        if (why) *why = "min_reference_points must be at least 1";
-        return false;
-    }
-    if (min_points < 3) {
-        if (why) *why = "min_points must be at least 3";
-        return false;
-    }
+          continuity_translation >= 0.0 && continuity_translation_per_frame >= 0.0))
+        return fail("the continuity gate's angles and translations must be >= 0");
+    if (refine_rounds < 0) return fail("refine_rounds must be >= 0");
+    if (!(min_feature_inlier_share >= 0.0 && min_feature_inlier_share <= 1.0))
+        return fail("min_feature_inlier_share must lie in [0, 1]");
+    if (min_feature_frames < 1) return fail("min_feature_frames must be at least 1");
+    if (min_reference_points < 1) return fail("min_reference_points must be at least 1");
+    if (min_points < 3) return fail("min_points must be at least 3");
     return true;
 }
 

@@ -192,12 +192,23 @@ nlohmann::json eval_default_run(Scene& scene) {
     return nlohmann::json::parse(test::read_text(out / "eval.json"));
 }
 
-/// The eval entry of the (last) true revolute joint, or null.
-const nlohmann::json* true_revolute_joint(const nlohmann::json& eval) {
-    const nlohmann::json* found = nullptr;
-    for (const auto& joint : eval["joints"])
-        if (joint["true_type"] == "revolute") found = &joint;
-    return found;
+/// The scene's true revolute joint (the last one) scored by `articulate eval` on its default
+/// run: estimated revolute, axis angle under max_angle_deg and axis position under
+/// max_position_m.
+void expect_hinge_within(Scene& scene, const char* label, double max_angle_deg,
+                         double max_position_m) {
+    const nlohmann::json j = eval_default_run(scene);
+    const nlohmann::json* hinge = nullptr;
+    for (const auto& joint : j["joints"])
+        if (joint["true_type"] == "revolute") hinge = &joint;
+    ASSERT_NE(hinge, nullptr) << j.dump();
+    ASSERT_EQ((*hinge)["estimated_type"], "revolute") << j.dump();
+    const double angle = (*hinge)["axis_angle_error_deg"].get<double>();
+    const double position = (*hinge)["axis_position_error_m"].get<double>();
+    std::printf("%s: axis angle error %.3f deg, axis position error %.4f m\n", label, angle,
+                position);
+    EXPECT_LT(angle, max_angle_deg) << label;
+    EXPECT_LT(position, max_position_m) << label;
 }
 
 // The box's lid rises into view a few features at a time behind the arm (seed 3: three of
@@ -206,32 +217,14 @@ const nlohmann::json* true_revolute_joint(const nlohmann::json& eval) {
 // deg, 1.3 mm). Before, the chain started on the first three points had a pose in 1 of 60
 // frames and the circles gave 2.1 deg, 14 mm.
 TEST(CliRun, OccludedBoxLidSeenLateHingeWithinTarget) {
-    Scene& box = simulated("box_occluded", 3);
-    const nlohmann::json j = eval_default_run(box);
-    const nlohmann::json* lid = true_revolute_joint(j);
-    ASSERT_NE(lid, nullptr) << j.dump();
-    ASSERT_EQ((*lid)["estimated_type"], "revolute") << j.dump();
-    std::printf("box lid (seed 3): axis angle error %.3f deg, axis position error %.4f m\n",
-                (*lid)["axis_angle_error_deg"].get<double>(),
-                (*lid)["axis_position_error_m"].get<double>());
-    EXPECT_LT((*lid)["axis_angle_error_deg"].get<double>(), 2.0);
-    EXPECT_LT((*lid)["axis_position_error_m"].get<double>(), 0.01);
+    expect_hinge_within(simulated("box_occluded", 3), "box lid (seed 3)", 2.0, 0.01);
 }
 
 // The laptop: a dark, weakly textured lid of 16-20 features, most of them detected only once
 // it rises. Stated bounds, not the target: at this seed the lid's hinge measured 4.0 deg and
 // 11.8 mm (BENCHMARK.md: 0.3-1.4 deg and 3.4-6.0 mm at seeds 2-5).
 TEST(CliRun, LaptopLidIsRevoluteNearItsHinge) {
-    Scene& laptop = simulated("laptop");
-    const nlohmann::json j = eval_default_run(laptop);
-    const nlohmann::json* lid = true_revolute_joint(j);
-    ASSERT_NE(lid, nullptr) << j.dump();
-    ASSERT_EQ((*lid)["estimated_type"], "revolute") << j.dump();
-    std::printf("laptop lid: axis angle error %.3f deg, axis position error %.4f m\n",
-                (*lid)["axis_angle_error_deg"].get<double>(),
-                (*lid)["axis_position_error_m"].get<double>());
-    EXPECT_LT((*lid)["axis_angle_error_deg"].get<double>(), 6.0);
-    EXPECT_LT((*lid)["axis_position_error_m"].get<double>(), 0.02);
+    expect_hinge_within(simulated("laptop"), "laptop lid", 6.0, 0.02);
 }
 
 /// The direction in which the true body `b` travels from the first to the last frame.
