@@ -342,6 +342,11 @@ TEST(JointFit, UnusableInputReportsWhy) {
     const JointFitResult r = fit_joint({Traj(5, Eigen::Vector3d(0, 0, 1))}, bad);
     EXPECT_FALSE(r.ok);
     EXPECT_NE(r.message.find("min_fitness"), std::string::npos);
+    JointFitConfig few;
+    few.max_hinge_observations = 5;
+    const JointFitResult f = fit_joint({Traj(5, Eigen::Vector3d(0, 0, 1))}, few);
+    EXPECT_FALSE(f.ok);
+    EXPECT_NE(f.message.find("max_hinge_observations"), std::string::npos) << f.message;
 }
 
 TEST(JointFit, Deterministic) {

@@ -271,6 +271,11 @@ TEST(BodyPoses, BadInputReportsWhy) {
     BodyPosesConfig bad_share;
     bad_share.min_feature_inlier_share = 1.5;
     EXPECT_FALSE(bad_share.is_valid());
+    BodyPosesConfig bad_reference;
+    bad_reference.min_reference_points = 0;
+    std::string why;
+    EXPECT_FALSE(bad_reference.is_valid(&why));
+    EXPECT_NE(why.find("min_reference_points"), std::string::npos) << why;
 }
 
 }  // namespace
