@@ -43,6 +43,12 @@ void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
     // The valid frames so far, for the constant-velocity prediction of the continuity gate.
     std::vector<int> valid_frames;
     if (first >= 0 && traj.valid[static_cast<size_t>(first)]) valid_frames.push_back(first);
+    // The features still without a model point: only they are looked at to grow the model
+    // (most have one after the first frames, and each look is a cache miss in the tracks).
+    std::vector<size_t> pending;
+    if (grow)
+        for (size_t k = 0; k < features.size(); ++k)
+            if (!model[k]) pending.push_back(k);
     for (int t = first + step; t >= 0 && t < tracks.num_frames(); t += step) {
         src.clear();
         dst.clear();
@@ -102,11 +108,13 @@ void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
         valid_frames.push_back(t);
         traj.T_camera_body[static_cast<size_t>(t)] = r.T_dst_src;
         traj.valid[static_cast<size_t>(t)] = true;
-        if (!grow) continue;
+        if (pending.empty()) continue;
         const Pose T_body_camera = r.T_dst_src.inverse();
-        for (size_t k = 0; k < features.size(); ++k)
-            if (!model[k] && tracks.at(features[k], t).has_point)
-                model[k] = T_body_camera * point_of(tracks, features[k], t);
+        std::erase_if(pending, [&](size_t k) {
+            if (!tracks.at(features[k], t).has_point) return false;
+            model[k] = T_body_camera * point_of(tracks, features[k], t);
+            return true;
+        });
     }
 }
 

@@ -36,22 +36,30 @@ struct GroupPoints {
     size_t stride;
 };
 
-/// Running minimum and maximum over all k frames of the squared distance between B rows (lanes
-/// r0.. of group `rows`) and the W columns of group `cols`; written once to lo and hi (B x W,
-/// row-major). Register-blocked: the running values stay in registers while the
-/// frames stream past, instead of a load and a store each per frame; each frame costs 3 column
-/// loads and 3 B row broadcasts. 4 rows x 8 columns in the AVX2 version (8 of its 16
-/// registers hold the running values), 4 x 4 in the baseline one (SSE: 8 of 16 registers as
-/// well), 8 x 16 with AVX-512 (16 of 32). A missing point is NaN and so is every
+/// Running minimum and maximum over the k frames, taken in the order `order`, of the squared
+/// distance between B rows (lanes r0.. of group `rows`) and the W columns of group `cols`;
+/// written once to lo and hi (B x W, row-major). Register-blocked: the running values stay in
+/// registers while the frames stream past, instead of a load and a store each per frame; each
+/// frame costs 3 column loads and 3 B row broadcasts. 4 rows x 8 columns in the AVX2 version (8
+/// of its 16 registers hold the running values), 4 x 4 in the baseline one (SSE: 8 of 16
+/// registers as well), 8 x 16 with AVX-512 (16 of 32). A missing point is NaN and so is every
 /// squared distance it enters: the selects below are std::min(lo, d2) and std::max(hi, d2),
 /// which keep their first argument when the comparison with NaN fails, so such pairs change
 /// neither, and the loop needs no mask or branch. Min and max of the squared distance suffice:
 /// sqrt is monotonic, so d_max - d_min follows exactly from them.
+///
+/// Min and max do not depend on the order of the frames, so they are taken in an order spread
+/// over the sequence (compute_pairwise_ranges); after kCheckFrames and 2 kCheckFrames frames, if
+/// every pair of the tile has a range of at least `cap`, the rest is skipped: a pair of features on
+/// two bodies that move apart reaches it within the first frames. The results are the exact ranges
+/// below cap, and at least cap otherwise (the range over the frames taken so far).
 template <size_t B, size_t W>
 [[gnu::always_inline]] inline void min_max_tile(GroupPoints rows, size_t r0, GroupPoints cols,
-                                                size_t k, float* __restrict lo_out,
+                                                const std::uint32_t* __restrict order, size_t k,
+                                                float cap, float* __restrict lo_out,
                                                 float* __restrict hi_out) {
     using V = typename Lanes<W>::type;
+    constexpr size_t kCheckFrames = 16;
     V lo[B], hi[B];
     for (size_t r = 0; r < B; ++r) {
         lo[r] = V{} + std::numeric_limits<float>::infinity();
@@ -63,19 +71,35 @@ template <size_t B, size_t W>
     const float* __restrict cx = cols.x;
     const float* __restrict cy = cols.y;
     const float* __restrict cz = cols.z;
-    for (size_t t = 0; t < k; ++t) {
-        V x, y, z;
-        std::memcpy(&x, cx + t * cols.stride, sizeof x);
-        std::memcpy(&y, cy + t * cols.stride, sizeof y);
-        std::memcpy(&z, cz + t * cols.stride, sizeof z);
-        const size_t at = t * rows.stride;
+    const bool capped = cap < std::numeric_limits<float>::infinity();
+    for (size_t i0 = 0; i0 < k; i0 += kCheckFrames) {
+        const size_t i1 = std::min(k, i0 + kCheckFrames);
+        for (size_t i = i0; i < i1; ++i) {
+            const size_t t = order[i];
+            V x, y, z;
+            std::memcpy(&x, cx + t * cols.stride, sizeof x);
+            std::memcpy(&y, cy + t * cols.stride, sizeof y);
+            std::memcpy(&z, cz + t * cols.stride, sizeof z);
+            const size_t at = t * rows.stride;
 #pragma GCC unroll 8
-        for (size_t r = 0; r < B; ++r) {
-            const V dx = x - rx[at + r], dy = y - ry[at + r], dz = z - rz[at + r];
-            const V d2 = dx * dx + dy * dy + dz * dz;
-            lo[r] = d2 < lo[r] ? d2 : lo[r];  // std::min(lo, d2)
-            hi[r] = hi[r] < d2 ? d2 : hi[r];  // std::max(hi, d2)
+            for (size_t r = 0; r < B; ++r) {
+                const V dx = x - rx[at + r], dy = y - ry[at + r], dz = z - rz[at + r];
+                const V d2 = dx * dx + dy * dy + dz * dz;
+                lo[r] = d2 < lo[r] ? d2 : lo[r];  // std::min(lo, d2)
+                hi[r] = hi[r] < d2 ? d2 : hi[r];  // std::max(hi, d2)
+            }
         }
+        // Checked after the first two blocks only: pairs that are going to reach cap mostly do
+        // by then, and later checks cost more than they saved.
+        if (!capped || i1 == k || i1 > 2 * kCheckFrames) continue;
+        // The range as fill_table computes it (a pair not yet seen together is NaN and fails).
+        float l[B * W], h[B * W];
+        std::memcpy(l, lo, sizeof l);
+        std::memcpy(h, hi, sizeof h);
+        int below = 0;
+        for (size_t c = 0; c < B * W; ++c)
+            below |= std::sqrt(h[c]) - std::sqrt(l[c]) >= cap ? 0 : 1;
+        if (!below) break;
     }
     std::memcpy(lo_out, lo, sizeof lo);
     std::memcpy(hi_out, hi, sizeof hi);
@@ -96,7 +120,8 @@ void mirror_upper_triangle(std::vector<T>& a, size_t n) {
 /// The upper triangle of the table, in tiles of B rows by W columns (a block of rows
 /// against its own column group and every later one).
 template <size_t B, size_t W>
-[[gnu::always_inline]] inline void fill_table(const FramePoints& p, PairwiseRanges& out) {
+[[gnu::always_inline]] inline void fill_table(const FramePoints& p, const std::uint32_t* order,
+                                              float cap, PairwiseRanges& out) {
     static_assert(W % B == 0, "a block of rows lies within one group");
     const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
     const size_t words = static_cast<size_t>(p.mask_words);
@@ -116,7 +141,7 @@ template <size_t B, size_t W>
     for (size_t i0 = 0; i0 < n; i0 += B) {
         const GroupPoints rows = group(i0 / W * W);
         for (size_t j0 = i0 / W * W; j0 < n; j0 += W) {
-            min_max_tile<B, W>(rows, i0 % W, group(j0), k, lo, hi);
+            min_max_tile<B, W>(rows, i0 % W, group(j0), order, k, cap, lo, hi);
             for (size_t r = 0; r < B && i0 + r < n; ++r) {
                 const size_t i = i0 + r;
                 // Columns after the diagonal only (the upper triangle), none past the padding.
@@ -234,23 +259,29 @@ template <size_t W>
         }
 }
 
-void fill_table_baseline(const FramePoints& p, PairwiseRanges& out) { fill_table<4, 4>(p, out); }
+void fill_table_baseline(const FramePoints& p, const std::uint32_t* order, float cap,
+                         PairwiseRanges& out) {
+    fill_table<4, 4>(p, order, cap, out);
+}
 void smooth_baseline(FramePoints& p, int h) { smooth<4>(p, h); }
 
 #ifdef ARTICULATE_RANGES_AVX2
 // Both end with the upper halves of the vector registers cleared: GCC does not always insert
 // that here, and the SSE code that runs next (the rigid fits of the body poses, for one) ran
 // twice as slow without it.
-[[gnu::target("avx2,popcnt")]] void fill_table_avx2(const FramePoints& p, PairwiseRanges& out) {
-    fill_table<4, 8>(p, out);
+[[gnu::target("avx2,popcnt")]] void fill_table_avx2(const FramePoints& p,
+                                                    const std::uint32_t* order, float cap,
+                                                    PairwiseRanges& out) {
+    fill_table<4, 8>(p, order, cap, out);
     _mm256_zeroupper();
 }
 // Sixteen floats per instruction where the CPU has AVX-512: 8 rows x 16 columns, whose 16
 // running values take half of its 32 registers, so that each frame's loads (3 column vectors, 24
 // row broadcasts) serve four times the pairs of an AVX2 tile; the loop was bound by them.
 [[gnu::target("avx512f,popcnt")]] void fill_table_avx512(const FramePoints& p,
+                                                         const std::uint32_t* order, float cap,
                                                          PairwiseRanges& out) {
-    fill_table<8, 16>(p, out);
+    fill_table<8, 16>(p, order, cap, out);
     _mm256_zeroupper();
 }
 [[gnu::target("avx512f,popcnt")]] void smooth_avx512(FramePoints& p, int h) {
@@ -310,19 +341,29 @@ FramePoints frame_points(const FeatureTracks& tracks, const std::vector<int>& fe
     return p;
 }
 
-PairwiseRanges compute_pairwise_ranges(const FramePoints& points) {
+PairwiseRanges compute_pairwise_ranges(const FramePoints& points, float cap) {
     PairwiseRanges out;
     out.n = points.n;
     const size_t nn = static_cast<size_t>(points.n) * static_cast<size_t>(points.n);
     out.range.assign(nn, 0.0f);
     out.covisible.assign(nn, 0);
     if (points.n == 0 || points.k == 0) return out;
+    // The frames in an order spread over the sequence (every stride-th frame, then the ones
+    // after those, ...), so that the first frames a tile takes span the whole motion: two
+    // features that drift apart late are told apart as early as ones that do so at once.
+    const size_t k = static_cast<size_t>(points.k);
+    const bool capped = cap < std::numeric_limits<float>::infinity();
+    const size_t stride = capped ? std::max<size_t>(1, k / 16) : 1;  // else in order: prefetched
+    std::vector<std::uint32_t> order;
+    order.reserve(k);
+    for (size_t first = 0; first < stride; ++first)
+        for (size_t t = first; t < k; t += stride) order.push_back(static_cast<std::uint32_t>(t));
     switch (simd_in_use()) {
 #ifdef ARTICULATE_RANGES_AVX2
-        case Simd::Avx512: fill_table_avx512(points, out); break;
-        case Simd::Avx2: fill_table_avx2(points, out); break;
+        case Simd::Avx512: fill_table_avx512(points, order.data(), cap, out); break;
+        case Simd::Avx2: fill_table_avx2(points, order.data(), cap, out); break;
 #endif
-        default: fill_table_baseline(points, out);
+        default: fill_table_baseline(points, order.data(), cap, out);
     }
     mirror_upper_triangle(out.range, static_cast<size_t>(points.n));
     mirror_upper_triangle(out.covisible, static_cast<size_t>(points.n));

@@ -289,7 +289,12 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     const std::vector<char> still_feature = config.static_camera
                                                 ? still_features(points, feature_epsilon)
                                                 : std::vector<char>(static_cast<size_t>(n), 0);
-    PairwiseRanges R = compute_pairwise_ranges(points);
+    // Every range is only compared with the pairs' thresholds (below, rescaled to
+    // epsilon_motion): one that exceeds the largest of them by 1 % (float rounding of the
+    // rescaling) is not needed exactly, and the pairwise loop stops early on such pairs.
+    const double largest_epsilon =
+        *std::max_element(feature_epsilon.begin(), feature_epsilon.end());
+    PairwiseRanges R = compute_pairwise_ranges(points, static_cast<float>(1.01 * largest_epsilon));
     // With a depth-dependent threshold, each range is rescaled so that the pair's own threshold
     // maps onto epsilon_motion; every comparison below then stays as in the paper.
     if (config.epsilon_reference_depth > 0.0) {

@@ -136,3 +136,43 @@ TEST(PairwiseRanges, EveryVectorVersionGivesIdenticalResults) {
     segmentation::set_simd_limit(segmentation::Simd::Avx512);  // no cap for the other tests
     RecordProperty("vector_versions_compared", compared);
 }
+
+// Oracle: the exact table (no cap). With a cap, in every vector version, ranges below the cap
+// are bit for bit the exact ones and the others lie between the cap and the exact range; the
+// scene's pairs across bodies that move apart must actually have stopped early somewhere (a
+// reported value below the exact one), so that the test can tell a cap that does nothing.
+TEST(PairwiseRanges, CappedRangesAreExactBelowTheCapAndBoundedAbove) {
+    const std::vector<SceneBody> bodies{
+        {40, {0, 0, 1.8}, 0.6, [](int) { return Eigen::Isometry3d::Identity(); }},
+        {40, {0.3, 0, 1.2}, 0.2, [](int t) { return translation({0.003 * t, 0, -0.004 * t}); }},
+        {21, {-0.3, 0.1, 1.4}, 0.3,
+         [](int t) { return rotation_about({-0.2, 0, 1.4}, {0, 1, 0}, 0.012 * t); }}};
+    const RigidScene s = make_rigid_scene(bodies, 90, 0.003, 0.1, 5);
+    std::vector<int> all;
+    for (int f = 0; f < s.tracks.num_features(); ++f) all.push_back(f);
+    const segmentation::FramePoints p = segmentation::frame_points(s.tracks, all);
+    const float cap = 0.03f;
+    for (const auto limit :
+         {segmentation::Simd::Baseline, segmentation::Simd::Avx2, segmentation::Simd::Avx512}) {
+        segmentation::set_simd_limit(limit);
+        if (segmentation::simd_in_use() != limit) continue;  // the CPU lacks it
+        const auto exact = segmentation::compute_pairwise_ranges(p);
+        const auto capped = segmentation::compute_pairwise_ranges(p, cap);
+        EXPECT_EQ(capped.covisible, exact.covisible);
+        int below = 0, stopped = 0;
+        for (size_t e = 0; e < exact.range.size(); ++e) {
+            const float x = exact.range[e], c = capped.range[e];
+            if (x < cap) {
+                ++below;
+                ASSERT_EQ(std::memcmp(&x, &c, sizeof x), 0) << "entry " << e;
+            } else {
+                ASSERT_GE(c, cap) << "entry " << e;
+                ASSERT_LE(c, x) << "entry " << e;
+                stopped += c < x ? 1 : 0;
+            }
+        }
+        EXPECT_GT(below, 1000) << "version " << static_cast<int>(limit);
+        EXPECT_GT(stopped, 100) << "version " << static_cast<int>(limit);
+    }
+    segmentation::set_simd_limit(segmentation::Simd::Avx512);
+}

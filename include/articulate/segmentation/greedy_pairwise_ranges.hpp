@@ -4,6 +4,7 @@
 // Two features on one rigid body keep their distance, so its range stays at the noise level.
 // Computed once for all pairs, O(k n^2), instead of the paper's O(k n^3) re-evaluation.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "articulate/core/feature_tracks.hpp"
@@ -64,7 +65,11 @@ void smooth_frame_points(FramePoints& points, int half_window);
 PairwiseRanges compute_pairwise_ranges(const FeatureTracks& tracks,
                                        const std::vector<int>& features);
 
-/// The same on points already laid out frame-major.
-PairwiseRanges compute_pairwise_ranges(const FramePoints& points);
+/// The same on points already laid out frame-major. With a finite `cap` [m], a range of at
+/// least cap may be reported as any value between cap and itself (the computation of such a
+/// pair can stop early); ranges below cap are exact. For callers that only compare the ranges
+/// with thresholds up to cap.
+PairwiseRanges compute_pairwise_ranges(const FramePoints& points,
+                                       float cap = std::numeric_limits<float>::infinity());
 
 }  // namespace articulate::segmentation
