@@ -69,6 +69,10 @@ void add_run(CLI::App& app, Action& action) {
     cmd->add_option("--min-feature-inlier-share", opts->min_feature_inlier_share,
                     "leave out features their body's poses explain in fewer than this share "
                     "of frames (default 0.8; 0: keep all)");
+    cmd->add_option("--min-joint-inlier-share", opts->min_joint_inlier_share,
+                    "after the joints, leave out features their body's revolute or prismatic "
+                    "joint explains (within 1 cm) in fewer than this share of frames, and "
+                    "estimate again (default 0.9; 0: off)");
     cmd->add_option("--keyframe-interval", opts->keyframe_interval,
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,

@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 #include <Eigen/Geometry>
 
+#include "articulate/kinematics/joint_support.hpp"
 #include "articulate/kinematics/kinematic_structure.hpp"
 #include "articulate/motion/body_poses.hpp"
 #include "articulate/segmentation/greedy_pairwise_ranges.hpp"
@@ -113,6 +114,28 @@ void BM_AssignFeatures(benchmark::State& state) {
     state.counters["changed"] = changed;
 }
 BENCHMARK(BM_AssignFeatures)->Args({300, 150})->Args({1000, 150})->Args({3000, 150})
+    ->Unit(benchmark::kMillisecond);
+
+// The pipeline's check of every feature against its body's fitted revolute or prismatic joint
+// (kinematics::joint_support), run after the joints; on this scene it flags no feature, so no
+// second pose and joint pass follows.
+void BM_JointSupport(benchmark::State& state) {
+    const FeatureTracks tracks = make_scene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+    const auto seg = segmentation::segment_greedy(tracks, segmentation::GreedyConfig{});
+    const auto poses = motion::estimate_body_poses(tracks, seg.labels, seg.num_bodies,
+                                                   motion::BodyPosesConfig{});
+    const auto kin = kinematics::estimate_kinematics(tracks, seg.labels, poses.T_camera_body,
+                                                     kinematics::KinematicsConfig{});
+    int off = 0;
+    for (auto _ : state) {
+        const auto s = kinematics::joint_support(tracks, seg.labels, poses.T_camera_body, kin,
+                                                 kinematics::JointSupportConfig{});
+        off = static_cast<int>(s.off_joint.size());
+        benchmark::DoNotOptimize(s);
+    }
+    state.counters["off_joint"] = off;
+}
+BENCHMARK(BM_JointSupport)->Args({300, 150})->Args({1000, 150})->Args({3000, 150})
     ->Unit(benchmark::kMillisecond);
 
 // Clustering + per-body poses + joint detection and tree (what the paper timed together).

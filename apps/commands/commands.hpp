@@ -28,6 +28,7 @@ struct RunOptions {
     std::optional<int> redetect_interval;
     std::optional<int> trim_before_loss;
     std::optional<double> min_feature_inlier_share;
+    std::optional<double> min_joint_inlier_share;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;
     std::optional<int> smoothing_half_window;

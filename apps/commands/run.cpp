@@ -42,6 +42,7 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.trim_before_loss) c.klt.trim_before_loss = *o.trim_before_loss;
     if (o.min_feature_inlier_share)
         c.motion.min_feature_inlier_share = *o.min_feature_inlier_share;
+    if (o.min_joint_inlier_share) c.joint_check.min_share = *o.min_joint_inlier_share;
     if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
     if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
     if (o.smoothing_half_window) c.segmentation.smoothing_half_window = *o.smoothing_half_window;
@@ -77,6 +78,13 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
     if (r.num_moved_to_static > 0)
         out << "; " << r.num_moved_to_static
             << " features given back to the static body, which explains them as well";
+    if (r.num_joint_outliers > 0)
+        out << "; " << r.num_joint_outliers
+            << " features left out as their body's joint did not explain them";
+    if (r.num_joint_checks_undone > 0)
+        out << "; " << r.num_joint_checks_undone
+            << (r.num_joint_checks_undone == 1 ? " joint check pass" : " joint check passes")
+            << " undone (the tree changed or the joints explained the rest no better)";
     out << "\n";
     out << "bodies: " << r.model.bodies.size() << "\n";
     for (const Body& b : r.model.bodies)

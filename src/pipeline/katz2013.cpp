@@ -1,5 +1,6 @@
 #include "articulate/pipeline/katz2013.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -111,6 +112,33 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, int num_bodies,
     return merges;
 }
 
+/// The same parent and joint type for every child.
+bool same_tree(const KinematicModel& a, const KinematicModel& b) {
+    if (a.joints.size() != b.joints.size()) return false;
+    for (const Joint& j : a.joints) {
+        const auto k = std::find_if(b.joints.begin(), b.joints.end(),
+                                    [&](const Joint& x) { return x.child == j.child; });
+        if (k == b.joints.end() || k->parent != j.parent || k->type != j.type) return false;
+    }
+    return true;
+}
+
+/// Whether `after` explains the labelled features judged by both checks better than `before`:
+/// a smaller mean of their median errors.
+bool explains_better(const kinematics::JointSupportResult& after,
+                     const kinematics::JointSupportResult& before, const std::vector<int>& labels) {
+    double sum_after = 0.0, sum_before = 0.0;
+    int n = 0;
+    for (size_t f = 0; f < labels.size(); ++f)
+        if (labels[f] >= 0 && std::isfinite(after.median_error[f]) &&
+            std::isfinite(before.median_error[f])) {
+            sum_after += after.median_error[f];
+            sum_before += before.median_error[f];
+            ++n;
+        }
+    return n > 0 && sum_after < sum_before;
+}
+
 }  // namespace
 
 std::string to_string(Katz2013Config::Tracker tracker) {
@@ -128,6 +156,14 @@ bool Katz2013Config::is_valid(std::string* why) const {
     }
     if (max_rigid_merge_rounds < 0) {
         if (why) *why = "max_rigid_merge_rounds must be >= 0";
+        return false;
+    }
+    if (max_joint_check_passes < 0) {
+        if (why) *why = "max_joint_check_passes must be >= 0";
+        return false;
+    }
+    if (!joint_check.is_valid(why)) {
+        if (why) *why = "joint_check: " + *why;
         return false;
     }
     return klt.is_valid(why) && sift.is_valid(why) && segmentation.is_valid(why) &&
@@ -210,6 +246,41 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
         report("kinematics", 0, 1);
         kin = kinematics::estimate_kinematics(result.tracks, result.labels, poses.T_camera_body,
                                               config.kinematics);
+        // Features the joints do not explain, though the poses did: the poses had leaned
+        // toward them. Left out, the poses and joints are estimated again, and the pass is kept
+        // only if the new joints explain the features that remain better than the old ones did
+        // (a smaller mean of their median distances from the joint's prediction): a
+        // well-tracked feature that the old joint merely fitted less well is no reason to lose
+        // a small lid's longest track. The check sharpens joints, it does not choose the tree:
+        // a pass after which some body hangs from another parent or has another joint type is
+        // undone (the joint it checked against was not the one the data settle on, such as a
+        // revolute fit to a base pushed freely).
+        kinematics::JointSupportResult support = kinematics::joint_support(
+            result.tracks, result.labels, poses.T_camera_body, kin, config.joint_check);
+        for (int pass = 0; pass < config.max_joint_check_passes && kin.ok; ++pass) {
+            if (support.off_joint.empty()) break;
+            std::vector<int> labels = result.labels;
+            for (int f : support.off_joint) labels[static_cast<size_t>(f)] = -1;
+            motion::BodyPosesResult next_poses =
+                motion::estimate_body_poses(result.tracks, labels, num_bodies, config.motion);
+            kinematics::KinematicsResult next = kinematics::estimate_kinematics(
+                result.tracks, labels, next_poses.T_camera_body, config.kinematics);
+            if (!next.ok || !same_tree(kin.model, next.model)) {
+                ++result.num_joint_checks_undone;
+                break;
+            }
+            kinematics::JointSupportResult next_support = kinematics::joint_support(
+                result.tracks, labels, next_poses.T_camera_body, next, config.joint_check);
+            if (!explains_better(next_support, support, labels)) {
+                ++result.num_joint_checks_undone;
+                break;
+            }
+            result.labels = std::move(labels);
+            result.num_joint_outliers += static_cast<int>(support.off_joint.size());
+            poses = std::move(next_poses);
+            kin = std::move(next);
+            support = std::move(next_support);
+        }
         kinematics_seconds += kinematics_time.seconds();
         report("kinematics", 1, 1);
         if (!kin.ok || round >= config.max_rigid_merge_rounds) break;

@@ -192,21 +192,23 @@ nlohmann::json eval_default_run(Scene& scene) {
     return nlohmann::json::parse(test::read_text(out / "eval.json"));
 }
 
-/// The scene's true revolute joint (the last one) scored by `articulate eval` on its default
-/// run: estimated revolute, axis angle under max_angle_deg and axis position under
-/// max_position_m.
+/// The scene's true revolute joint (the last one, or the one whose child is true_child) scored
+/// by `articulate eval` on its default run: estimated revolute, axis angle under max_angle_deg
+/// and axis position under max_position_m.
 void expect_hinge_within(Scene& scene, const char* label, double max_angle_deg,
-                         double max_position_m) {
+                         double max_position_m, int true_child = -1) {
     const nlohmann::json j = eval_default_run(scene);
     const nlohmann::json* hinge = nullptr;
     for (const auto& joint : j["joints"])
-        if (joint["true_type"] == "revolute") hinge = &joint;
+        if (joint["true_type"] == "revolute" && (true_child < 0 || joint["child"] == true_child))
+            hinge = &joint;
     ASSERT_NE(hinge, nullptr) << j.dump();
     ASSERT_EQ((*hinge)["estimated_type"], "revolute") << j.dump();
     const double angle = (*hinge)["axis_angle_error_deg"].get<double>();
     const double position = (*hinge)["axis_position_error_m"].get<double>();
     std::printf("%s: axis angle error %.3f deg, axis position error %.4f m\n", label, angle,
                 position);
+    std::fflush(stdout);  // before the next run_cli forks, or its child prints it again
     EXPECT_LT(angle, max_angle_deg) << label;
     EXPECT_LT(position, max_position_m) << label;
 }
@@ -218,6 +220,34 @@ void expect_hinge_within(Scene& scene, const char* label, double max_angle_deg,
 // frames and the circles gave 2.1 deg, 14 mm.
 TEST(CliRun, OccludedBoxLidSeenLateHingeWithinTarget) {
     expect_hinge_within(simulated("box_occluded", 3), "box lid (seed 3)", 2.0, 0.01);
+}
+
+// The PartNet microwave at seed 5: its door has few long tracks, and seven features near its
+// hinge or edge (windows that slipped along the edge: still for a while, then dragged along)
+// joined it. The poses leaned toward them and tilted the hinge by 9.0 deg (6.9 mm); the
+// check against the fitted joint leaves them out in two passes (five, then two), and the
+// hinge meets the target (measured 1.14 deg, 1.1 mm). The check off gives the tilt back,
+// the oracle that this test can fail.
+TEST(CliRun, MicrowaveDoorFeaturesOffTheHingeLeftOutHingeWithinTarget) {
+    ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Microwave/7119/mobility.urdf");
+    Scene& microwave = simulated("microwave", 5);
+    expect_hinge_within(microwave, "microwave door (seed 5)", 2.0, 0.01, 1);
+    const fs::path off = microwave.dir / "check_off";
+    const auto r = run_cli({"run", microwave.seq.string(), "--out", off.string(),
+                            "--overlay-every", "0", "--min-joint-inlier-share", "0"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto e = run_cli({"eval", off.string(), microwave.seq.string(), "--json",
+                            (off / "eval.json").string()});
+    ASSERT_EQ(e.exit_code, 0) << e.err;
+    const nlohmann::json j = nlohmann::json::parse(test::read_text(off / "eval.json"));
+    int compared = 0;
+    for (const auto& joint : j["joints"]) {
+        if (joint["child"] != 1) continue;
+        ASSERT_EQ(joint["estimated_type"], "revolute") << j.dump();
+        EXPECT_GT(joint["axis_angle_error_deg"].get<double>(), 2.0) << "without the check";
+        ++compared;
+    }
+    EXPECT_EQ(compared, 1);
 }
 
 // The laptop: a dark, weakly textured lid of 16-20 features, most of them detected only once
@@ -368,7 +398,8 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
           std::tuple{"--redetect-interval", "-3", "redetect_interval"},
           std::tuple{"--trim-before-loss", "-1", "trim_before_loss"},
           std::tuple{"--epsilon-reference-depth", "-2", "epsilon_reference_depth"},
-          std::tuple{"--min-feature-inlier-share", "1.5", "min_feature_inlier_share"}}) {
+          std::tuple{"--min-feature-inlier-share", "1.5", "min_feature_inlier_share"},
+          std::tuple{"--min-joint-inlier-share", "-0.2", "joint_check: min_share"}}) {
         r = run_cli(
             {"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), option, value});
         EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;

@@ -9,6 +9,7 @@
 #include "articulate/core/kinematic_model.hpp"
 #include "articulate/core/progress.hpp"
 #include "articulate/io/frame_source.hpp"
+#include "articulate/kinematics/joint_support.hpp"
 #include "articulate/kinematics/kinematic_structure.hpp"
 #include "articulate/motion/body_poses.hpp"
 #include "articulate/segmentation/greedy_rigid.hpp"
@@ -34,6 +35,13 @@ struct Katz2013Config {
     /// Rounds of motion::assign_features (features their body's poses do not explain left
     /// out, still ones given back to the background) and estimating the poses again.
     int max_outlier_passes = 3;
+    /// Features the fitted revolute and prismatic joints do not explain
+    /// (kinematics::joint_support), left out before poses and joints are estimated again; at
+    /// most this many passes (0: none). Each pass sharpens the joint the next one checks
+    /// against, so a few near-hinge features that tilted a small door's poses go one pass at
+    /// a time.
+    kinematics::JointSupportConfig joint_check;
+    int max_joint_check_passes = 3;
 
     bool is_valid(std::string* why = nullptr) const;
 };
@@ -62,6 +70,12 @@ struct PipelineResult {
     int num_pose_outliers = 0;
     /// Features of moving bodies moved to the static body, which explains them as well.
     int num_moved_to_static = 0;
+    /// Features unlabelled (-1) because their body's joint did not explain them
+    /// (Katz2013Config::joint_check).
+    int num_joint_outliers = 0;
+    /// Passes of that check undone: the tree changed, or the new joints explained the
+    /// remaining features no better.
+    int num_joint_checks_undone = 0;
 };
 
 /// Runs the pipeline over the frames of `source` (from its current position). Throws
