@@ -309,6 +309,31 @@ BodyPosesResult estimate_body_poses(const FeatureTracks& tracks, const std::vect
     return result;
 }
 
+double share_explained_by(const FeatureTracks& tracks, const std::vector<int>& labels, int b,
+                          const RigidTrajectory& T_camera_other, const BodyPosesConfig& config,
+                          double min_share) {
+    if (static_cast<int>(labels.size()) != tracks.num_features() ||
+        T_camera_other.num_frames() != tracks.num_frames())
+        return -1.0;
+    const Poses T_body_camera = inverse_poses(T_camera_other);
+    std::vector<int> seen, frames;
+    std::vector<Eigen::Vector3d> in_body;
+    std::array<std::vector<double>, 3> coord;
+    int judged = 0, explained = 0;
+    for (int f = 0; f < tracks.num_features(); ++f) {
+        if (labels[static_cast<size_t>(f)] != b) continue;
+        seen.clear();
+        for (int t = 0; t < tracks.num_frames(); ++t)
+            if (tracks.at(f, t).has_point) seen.push_back(t);
+        const double share = explained_share(tracks, f, seen, T_camera_other, T_body_camera, config,
+                                             frames, in_body, coord);
+        if (share < 0.0) continue;
+        ++judged;
+        explained += share >= min_share ? 1 : 0;
+    }
+    return judged > 0 ? static_cast<double>(explained) / judged : -1.0;
+}
+
 FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector<int>& labels,
                                   const std::vector<RigidTrajectory>& T_camera_body,
                                   const BodyPosesConfig& config) {

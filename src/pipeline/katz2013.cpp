@@ -71,10 +71,12 @@ bool same_motion(const Joint& a, const Joint& b) {
     return rms < (a.type == JointType::Revolute ? 3.0 * M_PI / 180.0 : 0.01);
 }
 
-/// Relabels so that bodies joined by a rigid pair joint, or moving alike (same_motion), become
-/// one (union-find) and labels stay 0..B'-1 with body 0 kept as 0; returns the merges made.
-int merge_rigid_pairs(const kinematics::KinematicsResult& kin, int num_bodies,
-                      std::vector<int>& labels, int& new_num_bodies) {
+/// Relabels so that bodies joined by a rigid pair joint, moving alike (same_motion), or one a
+/// piece of a larger one (most of its features explained by that one's poses) become one
+/// (union-find) and labels stay 0..B'-1 with body 0 kept as 0; returns the merges made.
+int merge_rigid_pairs(const kinematics::KinematicsResult& kin, const FeatureTracks& tracks,
+                      const motion::BodyPosesResult& poses, const Katz2013Config& config,
+                      int num_bodies, std::vector<int>& labels, int& new_num_bodies) {
     std::vector<int> root(static_cast<size_t>(num_bodies));
     for (int b = 0; b < num_bodies; ++b) root[static_cast<size_t>(b)] = b;
     const auto find = [&](int b) {
@@ -98,6 +100,33 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, int num_bodies,
     for (size_t i = 0; i < kin.pairs.size(); ++i) {
         if (!kin.pairs[i].ok || kin.pairs[i].type != JointType::Rigid) continue;
         unite(kin.pair_ids[i].first, kin.pair_ids[i].second);
+    }
+    // A piece of another body: the greedy clustering splits a body whose features slide for part
+    // of their tracks (a door turning edge-on), and the piece gets a joint of its own, tilted by
+    // the features it holds, so that same_motion misses it. Its features still move with the
+    // larger body: that body's poses explain most of them (the test of motion::assign_features).
+    if (config.min_piece_explained_share > 0.0 &&
+        static_cast<int>(poses.T_camera_body.size()) == num_bodies) {
+        std::vector<int> size(static_cast<size_t>(num_bodies), 0);
+        for (int l : labels)
+            if (l >= 0 && l < num_bodies) ++size[static_cast<size_t>(l)];
+        constexpr double kFeatureShare = 0.8;  // Katz's fitness, as assign_features
+        for (int b = 1; b < num_bodies; ++b) {
+            int best = -1;
+            double best_share = config.min_piece_explained_share;
+            for (int a = 1; a < num_bodies; ++a) {
+                if (a == b || size[static_cast<size_t>(a)] <= size[static_cast<size_t>(b)])
+                    continue;
+                const double share =
+                    motion::share_explained_by(tracks, labels, b, poses.T_camera_body[a],
+                                               config.motion, kFeatureShare);
+                if (share >= best_share) {
+                    best_share = share;
+                    best = a;
+                }
+            }
+            if (best >= 0) unite(best, b);
+        }
     }
     if (merges == 0) {
         new_num_bodies = num_bodies;
@@ -156,6 +185,10 @@ bool Katz2013Config::is_valid(std::string* why) const {
     }
     if (max_rigid_merge_rounds < 0) {
         if (why) *why = "max_rigid_merge_rounds must be >= 0";
+        return false;
+    }
+    if (!(min_piece_explained_share >= 0.0 && min_piece_explained_share <= 1.0)) {
+        if (why) *why = "min_piece_explained_share must lie in [0, 1]";
         return false;
     }
     if (max_joint_check_passes < 0) {
@@ -285,7 +318,8 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
         report("kinematics", 1, 1);
         if (!kin.ok || round >= config.max_rigid_merge_rounds) break;
         int merged_bodies = num_bodies;
-        const int merges = merge_rigid_pairs(kin, num_bodies, result.labels, merged_bodies);
+        const int merges = merge_rigid_pairs(kin, result.tracks, poses, config, num_bodies,
+                                             result.labels, merged_bodies);
         if (merges == 0) break;
         result.num_rigid_merges += merges;
         num_bodies = merged_bodies;

@@ -150,9 +150,10 @@ TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
     EXPECT_LT(joint["value_rmse"].get<double>(), 8.0);  // [deg]; the door turns by 63 deg
 }
 
-// Not met yet: features whose windows slid from the door onto the wall behind it and went on
-// being tracked form a cluster of their own (3 bodies instead of 2).
-TEST(CliRun, DISABLED_DoorIsOneBody) {
+// The clustering splits the door (features that slid as it turned edge-on form a cluster of
+// their own, 3 bodies instead of 2); the door's poses explain most of the piece's features
+// (Katz2013Config::min_piece_explained_share) and it is merged back.
+TEST(CliRun, DoorIsOneBody) {
     Scene& door = simulated("door");
     const DefaultRun& r = default_run(door);
     ASSERT_EQ(r.cli.exit_code, 0) << r.cli.err;

@@ -260,6 +260,34 @@ TEST(BodyPoses, AssignmentGivesStillFeaturesBackAndDropsSlidingOnes) {
     EXPECT_EQ(kept.num_to_static + kept.num_dropped, 0);
 }
 
+// The exact labels are the oracle: features 30-39 move with body 1 but are labelled body 2 (a
+// piece split off by the clustering); body 1's poses explain all of them, and 7 of them once 3
+// slide off; the static body's poses explain none of them, body 1's none of the static body's;
+// poses valid in no frame (or of the wrong length) judge nothing: -1.
+TEST(BodyPoses, ShareExplainedByAnotherBodysPoses) {
+    Scene s = make_scene(30);
+    for (int f = 30; f < 40; ++f) s.labels[static_cast<size_t>(f)] = 2;
+    const BodyPosesConfig config;
+    const BodyPosesResult poses = estimate_body_poses(s.tracks, s.labels, 3, config);
+    ASSERT_EQ(poses.T_camera_body.size(), 3u);
+    EXPECT_DOUBLE_EQ(share_explained_by(s.tracks, s.labels, 2, poses.T_camera_body[1], config, 0.8),
+                     1.0);
+    EXPECT_DOUBLE_EQ(share_explained_by(s.tracks, s.labels, 2, poses.T_camera_body[0], config, 0.8),
+                     0.0);
+    EXPECT_DOUBLE_EQ(share_explained_by(s.tracks, s.labels, 0, poses.T_camera_body[1], config, 0.8),
+                     0.0);
+    for (int f = 30; f < 33; ++f)
+        for (int t = 10; t < 30; ++t)
+            s.tracks.at(f, t).point += Eigen::Vector3f(0.01f * (t - 9), 0, 0);
+    const BodyPosesResult slid = estimate_body_poses(s.tracks, s.labels, 3, config);
+    EXPECT_NEAR(share_explained_by(s.tracks, s.labels, 2, slid.T_camera_body[1], config, 0.8), 0.7,
+                1e-12);
+    RigidTrajectory none;
+    for (int t = 0; t < 30; ++t) none.push_back(Pose::Identity(), false);
+    EXPECT_EQ(share_explained_by(s.tracks, s.labels, 2, none, config, 0.8), -1.0);
+    EXPECT_EQ(share_explained_by(s.tracks, s.labels, 2, RigidTrajectory{}, config, 0.8), -1.0);
+}
+
 TEST(BodyPoses, BadInputReportsWhy) {
     const Scene s = make_scene(3);
     const BodyPosesResult r = estimate_body_poses(s.tracks, {0, 1}, 2, BodyPosesConfig{});

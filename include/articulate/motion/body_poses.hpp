@@ -75,6 +75,16 @@ FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector
                                   const std::vector<RigidTrajectory>& T_camera_body,
                                   const BodyPosesConfig& config);
 
+/// The share of body b's features that the poses T_camera_other of another body explain: the
+/// test of assign_features (a point fixed in the body explains a feature within the fit's
+/// inlier threshold in at least `min_share` of its frames, at most 31 of them) against those
+/// poses. Features with fewer than config.min_feature_frames frames where T_camera_other is
+/// valid are not counted; -1 when none is left. A body that is a piece of another (a door split
+/// where its features slid edge-on) has most of its features explained by the other's poses.
+double share_explained_by(const FeatureTracks& tracks, const std::vector<int>& labels, int b,
+                          const RigidTrajectory& T_camera_other, const BodyPosesConfig& config,
+                          double min_share);
+
 BodyPosesResult estimate_body_poses(const FeatureTracks& tracks, const std::vector<int>& labels,
                                     int num_bodies, const BodyPosesConfig& config);
 

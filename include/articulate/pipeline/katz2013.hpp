@@ -32,6 +32,12 @@ struct Katz2013Config {
     /// re-estimate (Katz, Brock 2010 merge bodies connected by rigid joints). At most this many
     /// rounds; 0 keeps the clusters as they are.
     int max_rigid_merge_rounds = 3;
+    /// A moving body of which at least this share of features a larger moving body's poses
+    /// explain (motion::share_explained_by, each feature in 80 % of its frames) is a piece of
+    /// it, split off by the clustering, and is merged into it in the same rounds (0: off). On
+    /// the simulated doors the door's pieces measured 0.69-1.00, separate parts (a laptop's lid
+    /// and base, drawers, a cabinet's drawer and door) at most 0.31.
+    double min_piece_explained_share = 0.6;
     /// Rounds of motion::assign_features (features their body's poses do not explain left
     /// out, still ones given back to the background) and estimating the poses again.
     int max_outlier_passes = 3;
