@@ -42,14 +42,22 @@ ValueError joint_value_error(const std::vector<double>& estimated,
     ValueError out;
     out.rmse = kNaN;
     const size_t n = std::min(estimated.size(), truth.size());
-    if (n == 0 || !std::isfinite(estimated[0]) || !std::isfinite(truth[0])) return out;
+    // Relative to the first frame with both values: an estimate has none before its child's
+    // first pose (a lid that comes into view late), and is scored from there on.
+    const auto known = [&](size_t t) {
+        return std::isfinite(estimated[t]) && std::isfinite(truth[t]);
+    };
+    size_t t0 = 0;
+    while (t0 < n && !known(t0)) ++t0;
+    if (t0 == n) return out;
+    out.first_frame = static_cast<int>(t0);
     out.sign_flipped = estimated_axis.dot(true_axis) < 0.0;
     const double sign = out.sign_flipped ? -1.0 : 1.0;
     const double unit = type == JointType::Revolute ? kRadToDeg : 1000.0;
     double sum = 0.0;
-    for (size_t t = 0; t < n; ++t) {
-        if (!std::isfinite(estimated[t]) || !std::isfinite(truth[t])) continue;
-        const double e = sign * (estimated[t] - estimated[0]) - (truth[t] - truth[0]);
+    for (size_t t = t0; t < n; ++t) {
+        if (!known(t)) continue;
+        const double e = sign * (estimated[t] - estimated[t0]) - (truth[t] - truth[t0]);
         sum += e * e;
         ++out.frames;
     }

@@ -212,7 +212,8 @@ nlohmann::json to_json(const ModelEvaluation& e) {
             {"axis_position_error_m", number(s.axis_position_m)},
             {"value_rmse", number(s.value.rmse)},
             {"value_unit", s.true_type == JointType::Revolute ? "deg" : "mm"},
-            {"value_frames", s.value.frames}};
+            {"value_frames", s.value.frames},
+            {"value_first_frame", s.value.first_frame}};
         j["joints"].push_back(js);
     }
     j["unmatched_true_bodies"] = e.match.unmatched_true;

@@ -115,7 +115,8 @@ Data keyframe_data(std::vector<const Traj*> trajs, const Eigen::Vector3d& centro
     return d;
 }
 
-/// Joint values per frame relative to the first frame: from the poses when given, else the
+/// Joint values per frame relative to the first frame: from the poses when given (NaN before
+/// the child's first pose: unknown, not the value there; held over later gaps), else the
 /// median over trajectories of each one's angle (displacement) change, chained over gaps.
 std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const Eigen::Vector3d& p,
                                  const Data& d, const RigidTrajectory* poses) {
@@ -129,7 +130,8 @@ std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const
         if (ref >= 0) {
             const Pose T_ref_inv = poses->T_camera_body[static_cast<size_t>(ref)].inverse();
             double last = 0.0;
-            for (int t = 0; t < d.frames; ++t) {
+            for (int t = 0; t < ref; ++t) values[static_cast<size_t>(t)] = std::nan("");
+            for (int t = ref; t < d.frames; ++t) {
                 if (poses->valid[static_cast<size_t>(t)]) {
                     const Pose M = poses->T_camera_body[static_cast<size_t>(t)] * T_ref_inv;
                     // Displacement of the child's centroid: the frame origin may be metres
@@ -260,16 +262,15 @@ void set_geometry(JointFitResult& result, const Eigen::Vector3d& axis, const Eig
         result.radius = (d.centroid - result.origin).norm();
     }
     result.values = joint_values(result.type, result.axis, point, d, poses);
-    const auto [lo, hi] = std::minmax_element(result.values.begin(), result.values.end());
-    if (!result.values.empty() && std::abs(*lo) > std::abs(*hi)) {  // largest excursion positive
+    const auto range = detail::finite_range(result.values);
+    if (range && std::abs(range->first) > std::abs(range->second)) {  // largest excursion positive
         result.axis = -result.axis;
         for (double& x : result.values) x = -x;
     }
-    if (!result.values.empty()) {
-        const auto [lo2, hi2] = std::minmax_element(result.values.begin(), result.values.end());
-        const double range = *hi2 - *lo2;
-        result.travel = result.type == JointType::Revolute    ? range * result.radius
-                        : result.type == JointType::Prismatic ? range
+    if (range) {
+        const double extent = range->second - range->first;
+        result.travel = result.type == JointType::Revolute    ? extent * result.radius
+                        : result.type == JointType::Prismatic ? extent
                                                               : 0.0;
     }
 }
@@ -348,10 +349,15 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
         return;
     // It refines angles, it does not find them: without a turn in the values (no poses in the
     // frames the child moved) the circles' axis stays.
-    const auto [lo, hi] = std::minmax_element(result.values.begin(), result.values.end());
-    if (*hi - *lo < config.min_rotation_for_poses) return;
+    const auto range = detail::finite_range(result.values);
+    if (!range || range->second - range->first < config.min_rotation_for_poses) return;
+    // The angles to start from in every frame: before the child's first pose, the angle there.
+    std::vector<double> angles = result.values;
+    const auto first = std::find_if(angles.begin(), angles.end(),
+                                    [](double x) { return std::isfinite(x); });
+    std::fill(angles.begin(), first, *first);
     const detail::RevoluteRefinement r = detail::refine_revolute(
-        d.key, result.values, {result.axis, result.origin}, config.noise_sigma,
+        d.key, angles, {result.axis, result.origin}, config.noise_sigma,
         config.inlier_threshold / config.noise_sigma, config.max_hinge_observations);
     if (!r.ok) return;
     set_geometry(result, r.axis.direction, r.axis.point, d, poses);

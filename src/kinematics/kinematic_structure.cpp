@@ -138,10 +138,9 @@ Joint to_model_joint(int parent, int child, const JointFitResult& fit,
         ref >= 0 ? T_camera_parent.T_camera_body[static_cast<size_t>(ref)] : Pose::Identity();
     j.axis = (T.linear() * fit.axis).normalized();
     j.origin = T * fit.origin;
-    if ((j.type == JointType::Revolute || j.type == JointType::Prismatic) && !j.values.empty()) {
-        const auto [lo, hi] = std::minmax_element(j.values.begin(), j.values.end());
-        j.limits = std::array<double, 2>{*lo, *hi};
-    }
+    if (j.type == JointType::Revolute || j.type == JointType::Prismatic)
+        if (const auto range = detail::finite_range(j.values))
+            j.limits = std::array<double, 2>{range->first, range->second};
     return j;
 }
 

@@ -62,12 +62,23 @@ bool same_motion(const Joint& a, const Joint& b) {
         const Eigen::Vector3d u = a.axis.normalized();
         if ((d - d.dot(u) * u).norm() > 0.03) return false;
     }
+    // Over the frames where both have a value (none before a child's first pose), relative to
+    // the first of them.
+    const auto known = [&](size_t t) {
+        return std::isfinite(a.values[t]) && std::isfinite(b.values[t]);
+    };
+    size_t t0 = 0;
+    while (t0 < a.values.size() && !known(t0)) ++t0;
     double sum = 0.0;
-    for (size_t t = 0; t < a.values.size(); ++t) {
-        const double da = a.values[t] - a.values[0], db = sign * (b.values[t] - b.values[0]);
+    int n = 0;
+    for (size_t t = t0; t < a.values.size(); ++t) {
+        if (!known(t)) continue;
+        const double da = a.values[t] - a.values[t0], db = sign * (b.values[t] - b.values[t0]);
         sum += (da - db) * (da - db);
+        ++n;
     }
-    const double rms = std::sqrt(sum / static_cast<double>(a.values.size()));
+    if (n < 2) return false;
+    const double rms = std::sqrt(sum / n);
     return rms < (a.type == JointType::Revolute ? 3.0 * M_PI / 180.0 : 0.01);
 }
 

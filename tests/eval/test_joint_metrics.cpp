@@ -72,5 +72,24 @@ TEST(JointValueError, SkipsNonFiniteFramesAndShorterSeries) {
         std::isnan(joint_value_error({}, {0, 0, 1}, {0.0}, {0, 0, 1}, JointType::Revolute).rmse));
 }
 
+// A body first seen at frame 2: no estimated value before (NaN). The error is taken relative
+// to frame 2 in both series, over frames 2-4: the estimate's motion since frame 2 is 0.1, 0.25
+// rad against the truth's 0.1, 0.2; RMSE = sqrt(0.05^2 / 3). Relative to frame 0 of the truth
+// (0.5 rad earlier) it would have been about 0.5 rad.
+TEST(JointValueError, EstimateThatStartsLateIsTakenFromItsFirstFrame) {
+    const double nan = std::nan("");
+    const std::vector<double> truth{0.0, 0.25, 0.5, 0.6, 0.7};
+    const std::vector<double> est{nan, nan, 0.0, 0.1, 0.25};
+    const ValueError e = joint_value_error(est, {0, 0, 1}, truth, {0, 0, 1}, JointType::Revolute);
+    EXPECT_EQ(e.first_frame, 2);
+    EXPECT_EQ(e.frames, 3);
+    EXPECT_NEAR(e.rmse, std::sqrt(0.05 * 0.05 / 3.0) * 180.0 / M_PI, 1e-9);
+    const ValueError none = joint_value_error({nan, nan}, {0, 0, 1}, {0.0, 0.1}, {0, 0, 1},
+                                              JointType::Revolute);
+    EXPECT_TRUE(std::isnan(none.rmse));
+    EXPECT_EQ(none.first_frame, -1);
+    EXPECT_EQ(none.frames, 0);
+}
+
 }  // namespace
 }  // namespace articulate::eval

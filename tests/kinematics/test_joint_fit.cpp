@@ -314,6 +314,34 @@ TEST(JointFit, TiltedPosesAndSlidingFeaturesDoNotTiltTheAxis) {
     }
 }
 
+// Poses of the child only from frame 15 (a lid that comes into view late): its values before
+// are unknown (NaN), not the value at frame 15; from there on they are the true angle since
+// frame 15, and the hinge is still refined.
+TEST(JointFit, NoValuesBeforeTheChildsFirstPose) {
+    const Eigen::Vector3d a(0.0, 1.0, 0.0), p(-0.3, 0.0, 2.0);
+    std::mt19937 rng(4);
+    const auto features = test::patch({-0.28, -0.4, 2.0}, {0.6, 0, 0}, {0, 0.8, 0}, 20, rng);
+    const auto angles = test::linspace(0.0, 60.0 * kDeg, 40);
+    Motion m;
+    RigidTrajectory poses;
+    for (size_t t = 0; t < angles.size(); ++t) {
+        m.push_back(test::rotation_about(a, p, angles[t]));
+        poses.push_back(m.back(), t >= 15);
+    }
+    const JointFitResult r =
+        fit_joint(test::kinect_measure(test::apply_motion(features, m), rng), poses,
+                  JointFitConfig{});
+    ASSERT_EQ(r.type, JointType::Revolute);
+    EXPECT_TRUE(r.axis_refined);
+    ASSERT_EQ(r.values.size(), angles.size());
+    for (size_t t = 0; t < 15; ++t) EXPECT_TRUE(std::isnan(r.values[t])) << t;
+    EXPECT_EQ(r.values[15], 0.0);
+    for (size_t t = 15; t < angles.size(); ++t)
+        EXPECT_NEAR(r.values[t], angles[t] - angles[15], 1.0 * kDeg) << t;
+    EXPECT_LT(test::axis_angle_deg(r.axis, a), 1.0);
+    EXPECT_NEAR(r.travel / r.radius, angles.back() - angles[15], 1.0 * kDeg);
+}
+
 TEST(JointFit, FreeMotionIsDisconnected) {
     std::mt19937 rng(12);
     std::normal_distribution<double> n(0.0, 1.0);

@@ -23,12 +23,17 @@ double axis_position_error(const Eigen::Vector3d& estimated_origin,
 struct ValueError {
     double rmse = 0.0;  ///< [deg] revolute, [mm] prismatic; NaN when no frame could be compared
     int frames = 0;     ///< frames compared (finite in both, within both lengths)
+    /// The frame both are taken relative to: the first with both values (0 unless the estimate
+    /// starts later, as for a body first seen late); -1 when none.
+    int first_frame = -1;
     bool sign_flipped = false;  ///< the estimated values were negated (opposite axis)
 };
 
-/// RMSE of the joint value relative to frame 0, after negating the estimate when its axis
-/// points against the true one (a rotation by q about a is one by -q about -a). `type` sets
-/// the unit: revolute values [rad] are reported in degrees, prismatic [m] in millimetres.
+/// RMSE of the joint value relative to the first frame (the first in which both the estimate
+/// and the truth have a value; frames where either has none are not compared), after negating
+/// the estimate when its axis points against the true one (a rotation by q about a is one by
+/// -q about -a). `type` sets the unit: revolute values [rad] are reported in degrees,
+/// prismatic [m] in millimetres.
 ValueError joint_value_error(const std::vector<double>& estimated,
                              const Eigen::Vector3d& estimated_axis,
                              const std::vector<double>& truth, const Eigen::Vector3d& true_axis,
