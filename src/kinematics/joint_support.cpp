@@ -2,9 +2,10 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
+
+#include "articulate/motion/body_poses.hpp"
 
 namespace articulate::kinematics {
 
@@ -66,9 +67,7 @@ JointSupportResult joint_support(const FeatureTracks& tracks, const std::vector<
     const int num_bodies = static_cast<int>(T_camera_body.size());
     Poses G;
     std::vector<char> usable;
-    std::vector<Eigen::Vector3d> x;
     std::vector<int> frames;
-    std::array<std::vector<double>, 3> coord;
     for (const Joint& joint : kin.model.joints) {
         if (joint.type != JointType::Revolute && joint.type != JointType::Prismatic) continue;
         if (joint.parent < 0 || joint.parent >= num_bodies || joint.child < 0 ||
@@ -92,38 +91,14 @@ JointSupportResult joint_support(const FeatureTracks& tracks, const std::vector<
                 if (usable[static_cast<size_t>(t)] && tracks.at(f, t).has_point)
                     frames.push_back(t);
             if (static_cast<int>(frames.size()) < config.min_frames) continue;
-            // At most kSampled frames, evenly spread over the usable ones: the share and the
-            // medians need no more (as motion::assign_features), and the selections over every
-            // frame cost more than the joint fit itself.
-            constexpr size_t kSampled = 31;
-            const size_t n = frames.size(), m = std::min(n, kSampled);
-            x.clear();
-            for (size_t i = 0; i < m; ++i) {
-                const int t = frames[i * (n - 1) / std::max<size_t>(m - 1, 1)];
-                x.push_back(G[static_cast<size_t>(t)] * tracks.at(f, t).point.cast<double>());
-            }
-            // The point fixed in the child: the per-coordinate median, which the observations
-            // off the joint (a window that slipped for part of the track) do not move.
-            Eigen::Vector3d anchor;
-            for (int d = 0; d < 3; ++d) {
-                auto& c = coord[static_cast<size_t>(d)];
-                c.clear();
-                for (const Eigen::Vector3d& p : x) c.push_back(p[d]);
-                std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(c.size() / 2),
-                                 c.end());
-                anchor[d] = c[c.size() / 2];
-            }
-            size_t inliers = 0;
-            std::vector<double>& e = coord[0];
-            e.clear();
-            for (const Eigen::Vector3d& p : x) {
-                e.push_back((p - anchor).norm());
-                inliers += e.back() <= config.threshold ? 1 : 0;
-            }
-            std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2),
-                             e.end());
-            out.median_error[static_cast<size_t>(f)] = e[e.size() / 2];
-            const double share = static_cast<double>(inliers) / static_cast<double>(x.size());
+            // The point fixed in the child: the per-coordinate median of the observations
+            // moved back by the joint, which those off the joint (a window that slipped for
+            // part of the track) do not move; over at most 31 spread frames, as the feature
+            // check against the poses.
+            const motion::FixedPointFit fit_point =
+                motion::fit_fixed_point(tracks, f, frames, G, config.threshold, true);
+            out.median_error[static_cast<size_t>(f)] = fit_point.median_error;
+            const double share = fit_point.share;
             out.share[static_cast<size_t>(f)] = share;
             judged.push_back(f);
             if (share < config.min_share) off.push_back(f);

@@ -156,38 +156,15 @@ void refine_model(const FeatureTracks& tracks, const std::vector<int>& features,
 /// the body has a pose. `seen`: the frames in which f has a 3-D point. The point is the
 /// per-coordinate median of the observations mapped into the body frame: not the model point,
 /// because where a body's pose rests on few features (a door's first frames, before features of its
-/// own are detected) the poses follow the very feature in question. Both over at most kSampled
-/// frames evenly spread over the usable ones: the share and the median need no more.
+/// own are detected) the poses follow the very feature in question (fit_fixed_point).
 double explained_share(const FeatureTracks& tracks, int f, const std::vector<int>& seen,
                        const RigidTrajectory& traj, const Poses& T_body_camera,
-                       const BodyPosesConfig& config, std::vector<int>& frames,
-                       std::vector<Eigen::Vector3d>& in_body,
-                       std::array<std::vector<double>, 3>& coord) {
-    constexpr size_t kSampled = 31;
+                       const BodyPosesConfig& config, std::vector<int>& frames) {
     frames.clear();
     for (int t : seen)
         if (traj.valid[static_cast<size_t>(t)]) frames.push_back(t);
-    const size_t n = frames.size();
-    if (n == 0 || static_cast<int>(n) < config.min_feature_frames) return -1.0;
-    const size_t m = std::min(n, kSampled);
-    in_body.clear();
-    for (auto& c : coord) c.clear();
-    for (size_t i = 0; i < m; ++i) {
-        const int t = frames[i * (n - 1) / std::max<size_t>(m - 1, 1)];
-        in_body.push_back(T_body_camera[static_cast<size_t>(t)] *
-                          tracks.at(f, t).point.cast<double>());
-        for (int d = 0; d < 3; ++d) coord[static_cast<size_t>(d)].push_back(in_body.back()[d]);
-    }
-    Eigen::Vector3d anchor;
-    for (int d = 0; d < 3; ++d) {
-        auto& c = coord[static_cast<size_t>(d)];
-        std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(m / 2), c.end());
-        anchor[d] = c[m / 2];
-    }
-    const double thr2 = config.fit.inlier_threshold * config.fit.inlier_threshold;
-    size_t inliers = 0;
-    for (const Eigen::Vector3d& x : in_body) inliers += (x - anchor).squaredNorm() <= thr2 ? 1 : 0;
-    return static_cast<double>(inliers) / static_cast<double>(m);
+    if (frames.empty() || static_cast<int>(frames.size()) < config.min_feature_frames) return -1.0;
+    return fit_fixed_point(tracks, f, frames, T_body_camera, config.fit.inlier_threshold).share;
 }
 
 /// One body: model points at the reference frame, then a RANSAC rigid fit per frame.
@@ -309,6 +286,40 @@ BodyPosesResult estimate_body_poses(const FeatureTracks& tracks, const std::vect
     return result;
 }
 
+FixedPointFit fit_fixed_point(const FeatureTracks& tracks, int f, const std::vector<int>& frames,
+                              const Poses& G, double threshold, bool with_median_error) {
+    FixedPointFit out;
+    constexpr size_t kSampled = 31;
+    const size_t n = frames.size();
+    if (n == 0) return out;
+    const size_t m = std::min(n, kSampled);
+    // On the stack: at most kSampled of each, and this runs once or twice per feature.
+    std::array<Eigen::Vector3d, kSampled> x;
+    std::array<std::array<double, kSampled>, 3> coord;
+    for (size_t i = 0; i < m; ++i) {
+        const int t = frames[i * (n - 1) / std::max<size_t>(m - 1, 1)];
+        x[i] = G[static_cast<size_t>(t)] * tracks.at(f, t).point.cast<double>();
+        for (size_t d = 0; d < 3; ++d) coord[d][i] = x[i][static_cast<Eigen::Index>(d)];
+    }
+    Eigen::Vector3d anchor;
+    for (size_t d = 0; d < 3; ++d) {
+        double* c = coord[d].data();
+        std::nth_element(c, c + m / 2, c + m);
+        anchor[static_cast<Eigen::Index>(d)] = c[m / 2];
+    }
+    const double thr2 = threshold * threshold;
+    size_t inliers = 0;
+    for (size_t i = 0; i < m; ++i) inliers += (x[i] - anchor).squaredNorm() <= thr2 ? 1 : 0;
+    out.share = static_cast<double>(inliers) / static_cast<double>(m);
+    if (with_median_error) {
+        double* e2 = coord[0].data();
+        for (size_t i = 0; i < m; ++i) e2[i] = (x[i] - anchor).squaredNorm();
+        std::nth_element(e2, e2 + m / 2, e2 + m);
+        out.median_error = std::sqrt(e2[m / 2]);
+    }
+    return out;
+}
+
 double share_explained_by(const FeatureTracks& tracks, const std::vector<int>& labels, int b,
                           const RigidTrajectory& T_camera_other, const BodyPosesConfig& config,
                           double min_share) {
@@ -317,16 +328,14 @@ double share_explained_by(const FeatureTracks& tracks, const std::vector<int>& l
         return -1.0;
     const Poses T_body_camera = inverse_poses(T_camera_other);
     std::vector<int> seen, frames;
-    std::vector<Eigen::Vector3d> in_body;
-    std::array<std::vector<double>, 3> coord;
     int judged = 0, explained = 0;
     for (int f = 0; f < tracks.num_features(); ++f) {
         if (labels[static_cast<size_t>(f)] != b) continue;
         seen.clear();
         for (int t = 0; t < tracks.num_frames(); ++t)
             if (tracks.at(f, t).has_point) seen.push_back(t);
-        const double share = explained_share(tracks, f, seen, T_camera_other, T_body_camera, config,
-                                             frames, in_body, coord);
+        const double share =
+            explained_share(tracks, f, seen, T_camera_other, T_body_camera, config, frames);
         if (share < 0.0) continue;
         ++judged;
         explained += share >= min_share ? 1 : 0;
@@ -348,8 +357,6 @@ FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector
         T_body_camera.push_back(inverse_poses(traj));
     }
     std::vector<int> seen, frames;
-    std::vector<Eigen::Vector3d> in_body;
-    std::array<std::vector<double>, 3> coord;
     const double need = config.min_feature_inlier_share;
     for (int f = 0; f < tracks.num_features(); ++f) {
         const int b = labels[static_cast<size_t>(f)];
@@ -357,9 +364,8 @@ FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector
         seen.clear();
         for (int t = 0; t < tracks.num_frames(); ++t)
             if (tracks.at(f, t).has_point) seen.push_back(t);
-        const double own =
-            explained_share(tracks, f, seen, T_camera_body[static_cast<size_t>(b)],
-                            T_body_camera[static_cast<size_t>(b)], config, frames, in_body, coord);
+        const double own = explained_share(tracks, f, seen, T_camera_body[static_cast<size_t>(b)],
+                                           T_body_camera[static_cast<size_t>(b)], config, frames);
         if (own < 0.0) continue;  // too few frames to judge
         if (b != 0) {
             // Near a hinge a still feature keeps its distances to the door's features for a
@@ -367,7 +373,7 @@ FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector
             // it. Explained by the still background at least as well, it is background: the
             // simpler motion (Katz 2013 puts the still features in the background first).
             const double still = explained_share(tracks, f, seen, T_camera_body[0],
-                                                 T_body_camera[0], config, frames, in_body, coord);
+                                                 T_body_camera[0], config, frames);
             if (still >= need && still >= own) {
                 out.labels[static_cast<size_t>(f)] = 0;
                 ++out.num_to_static;

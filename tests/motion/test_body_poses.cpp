@@ -288,6 +288,33 @@ TEST(BodyPoses, ShareExplainedByAnotherBodysPoses) {
     EXPECT_EQ(share_explained_by(s.tracks, s.labels, 2, RigidTrajectory{}, config, 0.8), -1.0);
 }
 
+// Oracle: a still feature of a static scene under identity maps, displaced by 5 cm in 3 of its
+// 12 frames: the point is where it stays, 9 / 12 within 2 cm, median distance 0; with 40 frames
+// 31 spread ones are taken; no frames, no fit.
+TEST(BodyPoses, FixedPointFitIsTheMedianPointAndItsShare) {
+    FeatureTracks tracks(1, 40);
+    for (int t = 0; t < 40; ++t) {
+        TrackObservation& o = tracks.at(0, t);
+        o.seen = o.has_point = true;
+        o.point = Eigen::Vector3f(0.1f, -0.2f, 1.5f) +
+                  (t % 4 == 1 ? Eigen::Vector3f(0.05f, 0, 0) : Eigen::Vector3f::Zero());
+    }
+    const std::vector<Pose, Eigen::aligned_allocator<Pose>> G(40, Pose::Identity());
+    std::vector<int> twelve(12);
+    for (int t = 0; t < 12; ++t) twelve[static_cast<size_t>(t)] = t;
+    const FixedPointFit a = fit_fixed_point(tracks, 0, twelve, G, 0.02, true);
+    EXPECT_DOUBLE_EQ(a.share, 9.0 / 12.0);
+    EXPECT_DOUBLE_EQ(a.median_error, 0.0);
+    EXPECT_TRUE(std::isnan(fit_fixed_point(tracks, 0, twelve, G, 0.02).median_error));
+    std::vector<int> all(40);
+    for (int t = 0; t < 40; ++t) all[static_cast<size_t>(t)] = t;
+    const FixedPointFit b = fit_fixed_point(tracks, 0, all, G, 0.02);
+    int displaced = 0;  // among the 31 frames i * 39 / 30
+    for (int i = 0; i < 31; ++i) displaced += (i * 39 / 30) % 4 == 1 ? 1 : 0;
+    EXPECT_DOUBLE_EQ(b.share, (31.0 - displaced) / 31.0);
+    EXPECT_EQ(fit_fixed_point(tracks, 0, {}, G, 0.02).share, -1.0);
+}
+
 TEST(BodyPoses, BadInputReportsWhy) {
     const Scene s = make_scene(3);
     const BodyPosesResult r = estimate_body_poses(s.tracks, {0, 1}, 2, BodyPosesConfig{});

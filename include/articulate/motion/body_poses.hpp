@@ -2,6 +2,7 @@
 // Each rigid body's pose in every frame from its tracked 3-D features (Katz et al., ICRA 2013,
 // Sec. IV-C): the body's model points are its features at the reference frame, and every later
 // frame is a RANSAC least-squares rigid fit of the model points onto the observed points.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,20 @@ struct FeatureAssignment {
 FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector<int>& labels,
                                   const std::vector<RigidTrajectory>& T_camera_body,
                                   const BodyPosesConfig& config);
+
+/// One point fixed in a moving frame that explains a feature: G[t] maps camera points of frame t
+/// into that frame (a body's T_body_camera, or a joint's motion undone). The point is the
+/// per-coordinate median of G[t] * p_f(t) over at most 31 of `frames`, evenly spread (the share
+/// and the medians need no more); `share` is the part of those within `threshold` [m] of it and,
+/// with `with_median_error`, `median_error` [m] their median distance from it (one more
+/// selection; NaN without). share -1 when `frames` is empty.
+struct FixedPointFit {
+    double share = -1.0;
+    double median_error = std::numeric_limits<double>::quiet_NaN();
+};
+FixedPointFit fit_fixed_point(const FeatureTracks& tracks, int f, const std::vector<int>& frames,
+                              const std::vector<Pose, Eigen::aligned_allocator<Pose>>& G,
+                              double threshold, bool with_median_error = false);
 
 /// The share of body b's features that the poses T_camera_other of another body explain: the
 /// test of assign_features (a point fixed in the body explains a feature within the fit's
