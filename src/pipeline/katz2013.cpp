@@ -299,14 +299,19 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
         // a pass after which some body hangs from another parent or has another joint type is
         // undone (the joint it checked against was not the one the data settle on, such as a
         // revolute fit to a base pushed freely).
-        kinematics::JointSupportResult support = kinematics::joint_support(
-            result.tracks, result.labels, poses.T_camera_body, kin, config.joint_check);
+        double check_pose_seconds = 0.0;  // poses estimated again by the check: motion time
+        kinematics::JointSupportResult support;
+        if (config.max_joint_check_passes > 0 && kin.ok)
+            support = kinematics::joint_support(result.tracks, result.labels, poses.T_camera_body,
+                                                kin, config.joint_check);
         for (int pass = 0; pass < config.max_joint_check_passes && kin.ok; ++pass) {
             if (support.off_joint.empty()) break;
             std::vector<int> labels = result.labels;
             for (int f : support.off_joint) labels[static_cast<size_t>(f)] = -1;
+            const Stopwatch pose_time;
             motion::BodyPosesResult next_poses =
                 motion::estimate_body_poses(result.tracks, labels, num_bodies, config.motion);
+            check_pose_seconds += pose_time.seconds();
             kinematics::KinematicsResult next = kinematics::estimate_kinematics(
                 result.tracks, labels, next_poses.T_camera_body, config.kinematics);
             if (!next.ok || !same_tree(kin.model, next.model)) {
@@ -325,7 +330,8 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
             kin = std::move(next);
             support = std::move(next_support);
         }
-        kinematics_seconds += kinematics_time.seconds();
+        kinematics_seconds += kinematics_time.seconds() - check_pose_seconds;
+        motion_seconds += check_pose_seconds;
         report("kinematics", 1, 1);
         if (!kin.ok || round >= config.max_rigid_merge_rounds) break;
         int merged_bodies = num_bodies;

@@ -182,15 +182,20 @@ TEST(CliRun, DrawersArePrismaticAlongTheTrueAxis) {
     EXPECT_EQ(prismatic, 2) << r.out;
 }
 
-/// `articulate eval RUN SEQUENCE --json` of the scene's default run.
+/// `articulate eval RUN SEQUENCE --json`, parsed.
+nlohmann::json eval_run(const fs::path& run, const fs::path& sequence) {
+    TempDir out;
+    const auto e = run_cli(
+        {"eval", run.string(), sequence.string(), "--json", (out / "eval.json").string()});
+    EXPECT_EQ(e.exit_code, 0) << e.err;
+    return nlohmann::json::parse(test::read_text(out / "eval.json"));
+}
+
+/// The same for the scene's default run.
 nlohmann::json eval_default_run(Scene& scene) {
     const DefaultRun& r = default_run(scene);
     EXPECT_EQ(r.cli.exit_code, 0) << r.cli.err;
-    TempDir out;
-    const auto e = run_cli(
-        {"eval", r.dir.string(), scene.seq.string(), "--json", (out / "eval.json").string()});
-    EXPECT_EQ(e.exit_code, 0) << e.err;
-    return nlohmann::json::parse(test::read_text(out / "eval.json"));
+    return eval_run(r.dir, scene.seq);
 }
 
 /// The scene's true revolute joint (the last one, or the one whose child is true_child) scored
@@ -237,10 +242,7 @@ TEST(CliRun, MicrowaveDoorFeaturesOffTheHingeLeftOutHingeWithinTarget) {
     const auto r = run_cli({"run", microwave.seq.string(), "--out", off.string(),
                             "--overlay-every", "0", "--min-joint-inlier-share", "0"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const auto e = run_cli({"eval", off.string(), microwave.seq.string(), "--json",
-                            (off / "eval.json").string()});
-    ASSERT_EQ(e.exit_code, 0) << e.err;
-    const nlohmann::json j = nlohmann::json::parse(test::read_text(off / "eval.json"));
+    const nlohmann::json j = eval_run(off, microwave.seq);
     int compared = 0;
     for (const auto& joint : j["joints"]) {
         if (joint["child"] != 1) continue;
