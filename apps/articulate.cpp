@@ -66,6 +66,10 @@ void add_run(CLI::App& app, Action& action) {
     cmd->add_option("--trim-before-loss", opts->trim_before_loss,
                     "observations dropped before a feature fails the forward-backward check "
                     "(default 4; 0: none)");
+    cmd->add_option("--max-point-speed", opts->max_point_speed,
+                    "end a feature whose 3-D point moves faster than this [m/s], plus 5 cm of "
+                    "depth noise, between two frames: its window slid onto another surface "
+                    "(default 3; 0: off)");
     cmd->add_option("--min-feature-inlier-share", opts->min_feature_inlier_share,
                     "leave out features their body's poses explain in fewer than this share "
                     "of frames (default 0.8; 0: keep all)");

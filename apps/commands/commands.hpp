@@ -27,6 +27,7 @@ struct RunOptions {
     std::optional<int> detection_grid;
     std::optional<int> redetect_interval;
     std::optional<int> trim_before_loss;
+    std::optional<double> max_point_speed;  ///< [m/s]
     std::optional<double> min_feature_inlier_share;
     std::optional<double> min_joint_inlier_share;
     std::optional<int> keyframe_interval;

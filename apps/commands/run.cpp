@@ -40,6 +40,7 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.detection_grid) c.klt.detection_grid = c.sift.klt.detection_grid = *o.detection_grid;
     if (o.redetect_interval) c.klt.redetect_interval = *o.redetect_interval;
     if (o.trim_before_loss) c.klt.trim_before_loss = *o.trim_before_loss;
+    if (o.max_point_speed) c.klt.max_point_speed = *o.max_point_speed;
     if (o.min_feature_inlier_share)
         c.motion.min_feature_inlier_share = *o.min_feature_inlier_share;
     if (o.min_joint_inlier_share) c.joint_check.min_share = *o.min_joint_inlier_share;
@@ -66,10 +67,11 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
         << " dropped\n";
     const tracking::TrackingStats& t = r.tracking;
     out << "tracking: " << t.features_created << " features started in " << t.redetections
-        << " detections, " << t.lost_forward_backward << " lost (forward-backward; "
-        << t.observations_trimmed << " observations before the loss dropped), "
-        << t.lost_out_of_image << " left the image, " << t.revived << " revived, "
-        << t.observations_without_depth << " observations without depth\n";
+        << " detections, " << t.lost_forward_backward << " lost (forward-backward), "
+        << t.lost_depth_jump << " lost at a depth jump (" << t.observations_trimmed
+        << " observations before the losses dropped), " << t.lost_out_of_image
+        << " left the image, " << t.revived << " revived, " << t.observations_without_depth
+        << " observations without depth\n";
     out << "segmentation: " << r.segmentation.message;
     if (r.num_rigid_merges > 0) out << "; " << r.num_rigid_merges << " rigidly joined bodies merged";
     if (r.num_pose_outliers > 0)

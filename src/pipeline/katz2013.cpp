@@ -108,9 +108,42 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, const FeatureTrac
     for (size_t i = 0; i < joints.size(); ++i)
         for (size_t j = i + 1; j < joints.size(); ++j)
             if (same_motion(joints[i], joints[j])) unite(joints[i].child, joints[j].child);
+    // Rigid pairs, the strongest evidence first (log Bayes factor of rigid over disconnected per
+    // observation). A merge is refused when it would put together two bodies whose own pair
+    // moves: a small body of short tracks, seen while the others barely moved, is rigid to the
+    // static body and to a sliding board alike, and must not weld the board to the background.
+    std::vector<std::vector<char>> moves(static_cast<size_t>(num_bodies),
+                                         std::vector<char>(static_cast<size_t>(num_bodies), 0));
+    std::vector<std::pair<double, size_t>> rigid;
     for (size_t i = 0; i < kin.pairs.size(); ++i) {
-        if (!kin.pairs[i].ok || kin.pairs[i].type != JointType::Rigid) continue;
-        unite(kin.pair_ids[i].first, kin.pair_ids[i].second);
+        const kinematics::JointFitResult& p = kin.pairs[i];
+        if (!p.ok) continue;
+        const auto [a, b] = kin.pair_ids[i];
+        if (p.type != JointType::Rigid) {
+            moves[static_cast<size_t>(a)][static_cast<size_t>(b)] = 1;
+            moves[static_cast<size_t>(b)][static_cast<size_t>(a)] = 1;
+            continue;
+        }
+        const size_t r = static_cast<size_t>(JointType::Rigid),
+                     d = static_cast<size_t>(JointType::Disconnected);
+        rigid.emplace_back((p.bic[d] - p.bic[r]) / std::max(1, p.num_observations), i);
+    }
+    std::stable_sort(rigid.begin(), rigid.end(),
+                     [](const auto& x, const auto& y) { return x.first > y.first; });
+    // Whether a member of a's group moves relative to a member of b's, a-b itself aside (a
+    // piece's own joint to its body is tilted by its features: that is why it is merged).
+    const auto groups_move = [&](int a, int b) {
+        const int ga = find(a), gb = find(b);
+        for (int x = 0; x < num_bodies; ++x)
+            for (int y = 0; y < num_bodies; ++y)
+                if (find(x) == ga && find(y) == gb && !(x == a && y == b) &&
+                    moves[static_cast<size_t>(x)][static_cast<size_t>(y)])
+                    return true;
+        return false;
+    };
+    for (const auto& [evidence, i] : rigid) {
+        const auto [a, b] = kin.pair_ids[i];
+        if (!groups_move(a, b)) unite(a, b);
     }
     // A piece of another body: the greedy clustering splits a body whose features slide for part
     // of their tracks (a door turning edge-on), and the piece gets a joint of its own, tilted by
@@ -126,7 +159,8 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, const FeatureTrac
             int best = -1;
             double best_share = config.min_piece_explained_share;
             for (int a = 1; a < num_bodies; ++a) {
-                if (a == b || size[static_cast<size_t>(a)] <= size[static_cast<size_t>(b)])
+                if (a == b || size[static_cast<size_t>(a)] <= size[static_cast<size_t>(b)] ||
+                    groups_move(a, b))
                     continue;
                 const double share =
                     motion::share_explained_by(tracks, labels, b, poses.T_camera_body[a],

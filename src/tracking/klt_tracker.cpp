@@ -59,6 +59,7 @@ bool KltConfig::is_valid(std::string* why) const {
     if (border < 0) return fail("border must be >= 0");
     if (trim_before_loss < 0) return fail("trim_before_loss must be >= 0");
     if (redetect_interval < 0) return fail("redetect_interval must be >= 0");
+    if (!(max_point_speed >= 0.0)) return fail("max_point_speed must be >= 0 [m/s] (0: off)");
     return lift.is_valid(why);
 }
 
@@ -71,6 +72,32 @@ struct KltTracker::Impl {
     cv::Mat prev_grey, cur_grey, cur_bgr, cur_depth;
     size_t alive_after_detection = 0;  ///< features tracked right after the last detection
     int frame = -1;
+    std::vector<double> frame_time;  ///< [s] per frame added
+
+    /// [s] between two frames added: their timestamps, or 30 frames a second where those do
+    /// not increase (frames made without timestamps).
+    double elapsed(int from, int to) const {
+        const double dt =
+            frame_time[static_cast<size_t>(to)] - frame_time[static_cast<size_t>(from)];
+        return dt > 0.0 ? dt : (to - from) / 30.0;
+    }
+
+    /// The last 3-D point of a track and its frame, if it has one.
+    static const Observation* last_point(const Track& t) {
+        for (auto it = t.observations.rbegin(); it != t.observations.rend(); ++it)
+            if (it->point) return &*it;
+        return nullptr;
+    }
+
+    /// A lost track: the frames before the loss are where the window drifted; the first
+    /// observation stays, so that the feature keeps a last pixel (SIFT revival).
+    void end_track(Track& t) {
+        t.active = false;
+        for (int k = 0; k < config.trim_before_loss && t.observations.size() > 1; ++k) {
+            t.observations.pop_back();
+            ++stats.observations_trimmed;
+        }
+    }
 
     bool inside(const cv::Point2f& p) const {
         const float b = static_cast<float>(config.border);
@@ -78,12 +105,27 @@ struct KltTracker::Impl {
                p.y <= static_cast<float>(cur_grey.rows - 1) - b;
     }
 
-    void observe(int id, const Eigen::Vector2f& px) {
+    Observation lifted(const Eigen::Vector2f& px) const {
         Observation o{frame, px, std::nullopt};
         if (!cur_depth.empty()) o.point = lift_pixel(cur_depth, camera, px, config.lift);
+        return o;
+    }
+
+    void observe(int id, const Observation& o) {
         if (!o.point) ++stats.observations_without_depth;
         tracks[static_cast<size_t>(id)].observations.push_back(o);
         tracks[static_cast<size_t>(id)].active = true;
+    }
+    void observe(int id, const Eigen::Vector2f& px) { observe(id, lifted(px)); }
+
+    /// The new point lies farther from the track's last one than max_point_speed allows.
+    bool jumped(const Track& t, const Observation& o) const {
+        if (!(config.max_point_speed > 0.0) || !o.point) return false;
+        const Observation* last = last_point(t);
+        if (!last) return false;
+        const double reach =
+            config.max_point_speed * elapsed(last->frame, o.frame) + config.lift.max_depth_step;
+        return static_cast<double>((*o.point - *last->point).norm()) > reach;
     }
 
     int start(const Eigen::Vector2f& px) {
@@ -120,14 +162,7 @@ struct KltTracker::Impl {
             const double fb = cv::norm(p0[i] - p0_back[i]);
             if (!st_fwd[i] || !st_bwd[i] || !(fb <= config.max_forward_backward_error)) {
                 ++stats.lost_forward_backward;
-                Track& t = tracks[static_cast<size_t>(id)];
-                t.active = false;
-                // The frames before the failure are where the window drifted; the first
-                // observation stays, so that the feature keeps a last pixel (SIFT revival).
-                for (int k = 0; k < config.trim_before_loss && t.observations.size() > 1; ++k) {
-                    t.observations.pop_back();
-                    ++stats.observations_trimmed;
-                }
+                end_track(tracks[static_cast<size_t>(id)]);
                 continue;
             }
             if (!inside(p1[i])) {
@@ -135,7 +170,13 @@ struct KltTracker::Impl {
                 tracks[static_cast<size_t>(id)].active = false;
                 continue;
             }
-            observe(id, Eigen::Vector2f(p1[i].x, p1[i].y));
+            const Observation o = lifted(Eigen::Vector2f(p1[i].x, p1[i].y));
+            if (jumped(tracks[static_cast<size_t>(id)], o)) {
+                ++stats.lost_depth_jump;
+                end_track(tracks[static_cast<size_t>(id)]);
+                continue;
+            }
+            observe(id, o);
             still_active.push_back(id);
         }
         active = std::move(still_active);
@@ -272,6 +313,7 @@ void KltTracker::add_frame(const RgbdFrame& frame) {
     Impl& s = *impl_;
     ++s.frame;
     ++s.stats.frames;
+    s.frame_time.push_back(frame.timestamp);
     cv::Mat grey;  // a new buffer: cvtColor into cur_grey would overwrite prev_grey's data
     cv::cvtColor(frame.rgb, grey, cv::COLOR_BGR2GRAY);
     s.prev_grey = s.cur_grey;

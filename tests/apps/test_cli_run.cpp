@@ -400,6 +400,7 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
          {std::tuple{"--detection-grid", "0", "detection_grid"},
           std::tuple{"--redetect-interval", "-3", "redetect_interval"},
           std::tuple{"--trim-before-loss", "-1", "trim_before_loss"},
+          std::tuple{"--max-point-speed", "-1", "max_point_speed"},
           std::tuple{"--epsilon-reference-depth", "-2", "epsilon_reference_depth"},
           std::tuple{"--min-feature-inlier-share", "1.5", "min_feature_inlier_share"},
           std::tuple{"--min-joint-inlier-share", "-0.2", "joint_check: min_share"}}) {

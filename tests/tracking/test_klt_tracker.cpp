@@ -259,3 +259,52 @@ TEST(KltTracker, FeaturesFailingTheCheckLoseTheirLastObservations) {
     EXPECT_FALSE(bad.is_valid(&why));
     EXPECT_NE(why.find("trim_before_loss"), std::string::npos);
 }
+
+// Oracle: exact depth. A still texture over a surface that moves away from the camera: at
+// 1.5 m/s (5 cm a frame at 30 frames a second) every feature keeps tracking; where the depth
+// jumps by 0.5 m in one frame (the window now sees a surface behind) every feature tracked into
+// that frame ends there, losing trim_before_loss observations, unless the check is off.
+TEST(KltTracker, FeaturesWhosePointJumpsInDepthEndThere) {
+    PinholeCamera cam;
+    const cv::Mat tex = random_texture(cam.width, cam.height, 6);
+    const auto run = [&](double jump, double max_speed) {
+        tracking::KltConfig c;
+        c.max_point_speed = max_speed;
+        c.trim_before_loss = 2;
+        c.redetect_interval = 0;  // only the features of frame 0
+        c.redetect_fraction = 0.0;
+        tracking::KltTracker tracker(cam, c);
+        for (int t = 0; t < 10; ++t) {
+            const float z = static_cast<float>(1.0 + 0.05 * t + (t >= 6 ? jump : 0.0));
+            tracker.add_frame(make_frame(t, tex, cv::Mat(cam.height, cam.width, CV_32FC1, z)));
+        }
+        return std::make_pair(tracker.tracks(), tracker.stats());
+    };
+    const auto [smooth, smooth_stats] = run(0.0, 3.0);
+    ASSERT_GT(smooth.num_features(), 100);
+    EXPECT_EQ(smooth_stats.lost_depth_jump, 0);
+    for (int f = 0; f < smooth.num_features(); ++f) EXPECT_TRUE(smooth.at(f, 9).has_point);
+
+    const auto [jumped, stats] = run(0.5, 3.0);
+    ASSERT_EQ(jumped.num_features(), smooth.num_features());
+    EXPECT_EQ(stats.lost_depth_jump, smooth.num_features());
+    EXPECT_EQ(stats.observations_trimmed, 2 * smooth.num_features());
+    for (int f = 0; f < jumped.num_features(); ++f)
+        for (int t = 0; t < 10; ++t) {
+            // Frames 0-5 tracked, the last two of them trimmed, none after the jump.
+            ASSERT_EQ(jumped.at(f, t).seen, t <= 3) << "feature " << f << ", frame " << t;
+            if (t <= 3) {
+                EXPECT_EQ(jumped.at(f, t).point, smooth.at(f, t).point);
+            }
+        }
+
+    const auto [unchecked, unchecked_stats] = run(0.5, 0.0);
+    EXPECT_EQ(unchecked_stats.lost_depth_jump, 0);
+    for (int f = 0; f < unchecked.num_features(); ++f) EXPECT_TRUE(unchecked.at(f, 9).has_point);
+
+    tracking::KltConfig bad;
+    bad.max_point_speed = -1.0;
+    std::string why;
+    EXPECT_FALSE(bad.is_valid(&why));
+    EXPECT_NE(why.find("max_point_speed"), std::string::npos);
+}

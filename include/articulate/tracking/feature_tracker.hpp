@@ -13,7 +13,8 @@ struct TrackingStats {
     int frames = 0;
     int features_created = 0;
     int lost_forward_backward = 0;  ///< failed the forward-backward check
-    int observations_trimmed = 0;   ///< dropped before such a failure (KltConfig::trim_before_loss)
+    int lost_depth_jump = 0;        ///< 3-D point moved too fast (KltConfig::max_point_speed)
+    int observations_trimmed = 0;   ///< dropped before such a loss (KltConfig::trim_before_loss)
     int lost_out_of_image = 0;      ///< tracked out of the image (or into its border)
     int redetections = 0;           ///< frames on which new features were detected
     int keyframes = 0;              ///< SIFT keyframes

@@ -43,6 +43,14 @@ struct KltConfig {
     /// clustering then dropped them as a whole). Features leaving the image keep theirs.
     /// 0 = off.
     int trim_before_loss = 4;
+    /// [m/s] A feature whose 3-D point moves faster than this from its last point (plus the
+    /// lift's depth-edge tolerance, lift.max_depth_step, for the depth noise) slid onto another
+    /// surface at a depth edge without failing the forward-backward check: a window on an arm
+    /// reaching past a box stops on the table behind it once the arm's edge has passed, and the
+    /// point jumps 45 cm within three frames. The track ends there as at a forward-backward
+    /// failure (and loses trim_before_loss observations). Hands and robots move bodies at
+    /// under 2 m/s; 0 = off.
+    double max_point_speed = 3.0;
     /// Re-detect new corners when fewer than this share of the features alive after the last
     /// detection are still tracked.
     double redetect_fraction = 0.9;
