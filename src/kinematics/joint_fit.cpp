@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -394,8 +395,21 @@ TrajectoryChoice choose_trajectories(const std::vector<int>& valid_frames,
                                      const std::vector<Eigen::Vector3d>& first_valid,
                                      const JointFitConfig& config) {
     TrajectoryChoice choice;
+    // The trajectories seen in at least half as many frames as the third best-observed one take
+    // part: the longest would let one or two odd features decide (one on the hinge line,
+    // tracked while the book's cover turns away and loses all its others, left the cover's hinge
+    // two trajectories of 20). Three is what the child's motion needs (motion_of_features).
+    constexpr size_t kReferenceRank = 3;
+    std::vector<int> usable;
+    for (int c : valid_frames)
+        if (c >= config.min_observations) usable.push_back(c);
+    const size_t rank = std::min(kReferenceRank, usable.size());
     int best = 0;
-    for (int c : valid_frames) best = std::max(best, c);
+    if (rank > 0) {
+        std::nth_element(usable.begin(), usable.begin() + static_cast<long>(rank - 1), usable.end(),
+                         std::greater<int>());
+        best = usable[rank - 1];
+    }
     std::vector<size_t> candidates;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int n_sum = 0;

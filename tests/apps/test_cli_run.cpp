@@ -269,9 +269,9 @@ Eigen::Vector3d travel_direction(const KinematicModel& truth, int b) {
 
 // The truck pushed along the table (a free body in the truth) and the book slid before its
 // cover opens: each is found as a moving body that slides along the true direction of travel
-// (a straight push is a prismatic joint to the data). Their wheels and cover are not separated
-// yet (BENCHMARK.md: the wheels' dark faces give 4-8 tracks, fewer than a body needs; the
-// cover's features are lost as it turns edge-on).
+// (a straight push is a prismatic joint to the data). Their wheels, and the cover at this
+// seed, are not separated yet (BENCHMARK.md: the wheels' dark faces give 4-8 tracks, fewer
+// than a body needs; the cover's features are lost as it turns edge-on).
 TEST(CliRun, PushedTruckAndSlidBookMoveAlongTheirTrueDirection) {
     for (const char* name : {"truck", "book"}) {
         Scene& scene = simulated(name);
@@ -286,6 +286,16 @@ TEST(CliRun, PushedTruckAndSlidBookMoveAlongTheirTrueDirection) {
         EXPECT_LT(angle, 3.0) << name;
         EXPECT_GE(m.body(slide->child)->num_features, 14) << name;
     }
+}
+
+// The book at seed 4: the cover's features are lost once it has turned by ~0.7 rad, but a
+// few near the hinge are tracked to the end. The fit used to take only the trajectories seen at
+// least half as long as the longest (two of the cover's 20) and hung the cover from the table
+// (joint 1-2 missing); with the third longest as the reference the cover hinges on the slid
+// book. Stated bounds, not the target: measured 2.1 deg, 7.1 mm (seed 3: 2.6 deg, 10 mm;
+// seed 5: 0.86 deg, 2.0 mm; seeds 1 and 2 still find no cover).
+TEST(CliRun, BookCoverHingesOnTheSlidBook) {
+    expect_hinge_within(simulated("book", 4), "book cover (seed 4)", 3.0, 0.01, 2);
 }
 
 TEST(CliRun, SiftModeRunsThroughAnOccludingArm) {

@@ -79,6 +79,28 @@ TEST(JointFit, RevoluteDoorFeaturesExact) {
     expect_values(r.values, angles, 1e-9);
 }
 
+// The book's cover: a feature near the hinge is tracked through all 60 frames while the
+// cover's 20 others are lost after 24 (the cover turned away). The fit takes all 21 (the
+// reference length is the third longest track, not the longest: that took the one alone).
+TEST(JointFit, OneLongTrackDoesNotExcludeTheBodysOthers) {
+    std::mt19937 rng(5);
+    const Eigen::Vector3d a = -Eigen::Vector3d::UnitY(), p(-0.3, 0.0, 2.0);
+    auto features =
+        test::patch(p + Eigen::Vector3d(0.05, -0.2, 0.0), {0.3, 0, 0}, {0, 0.4, 0}, 20, rng);
+    features.push_back(p + Eigen::Vector3d(0.01, -0.1, 0.0));  // 1 cm from the hinge
+    const auto angles = test::linspace(0.0, 50.0 * kDeg, 60);
+    auto trajs = test::apply_motion(features, revolute_motion(a, p, angles));
+    const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::nan(""));
+    for (size_t i = 0; i + 1 < trajs.size(); ++i)
+        for (size_t t = 24; t < trajs[i].size(); ++t) trajs[i][t] = nan;
+    const JointFitResult r = fit_joint(trajs, JointFitConfig{});
+    ASSERT_TRUE(r.ok) << r.message;
+    EXPECT_EQ(r.num_trajectories, 21);
+    EXPECT_EQ(r.type, JointType::Revolute);
+    EXPECT_LT(test::axis_angle_deg(r.axis, a), 0.01);
+    EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 1e-4);
+}
+
 TEST(JointFit, PrismaticExact) {
     std::mt19937 rng(6);
     const Eigen::Vector3d a = Eigen::Vector3d(0.2, 0.1, -1.0).normalized();
