@@ -117,17 +117,23 @@ Data keyframe_data(std::vector<const Traj*> trajs, const Eigen::Vector3d& centro
 }
 
 /// Joint values per frame relative to the first frame: from the poses when given (NaN before
-/// the child's first pose: unknown, not the value there; held over later gaps), else the
-/// median over trajectories of each one's angle (displacement) change, chained over gaps.
+/// the child's first pose and after its last when more than max_trailing_hold frames follow:
+/// unknown, not the value there; held over the gaps between), else the median over
+/// trajectories of each one's angle (displacement) change, chained over gaps.
 std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const Eigen::Vector3d& p,
-                                 const Data& d, const RigidTrajectory* poses) {
+                                 const Data& d, const RigidTrajectory* poses,
+                                 int max_trailing_hold) {
     std::vector<double> values(static_cast<size_t>(d.frames), 0.0);
     if (type != JointType::Revolute && type != JointType::Prismatic) return values;
     const bool revolute = type == JointType::Revolute;
     if (poses && poses->num_frames() == d.frames) {
-        int ref = -1;
-        for (int t = 0; t < d.frames && ref < 0; ++t)
-            if (poses->valid[static_cast<size_t>(t)]) ref = t;
+        int ref = -1, end = -1;
+        for (int t = 0; t < d.frames; ++t)
+            if (poses->valid[static_cast<size_t>(t)]) {
+                if (ref < 0) ref = t;
+                end = t;
+            }
+        if (d.frames - 1 - end <= max_trailing_hold) end = d.frames - 1;
         if (ref >= 0) {
             const Pose T_ref_inv = poses->T_camera_body[static_cast<size_t>(ref)].inverse();
             double last = 0.0;
@@ -140,7 +146,7 @@ std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const
                     last = revolute ? so3_log(M.linear()).dot(a)
                                     : (M * d.centroid - d.centroid).dot(a);
                 }
-                values[static_cast<size_t>(t)] = last;
+                values[static_cast<size_t>(t)] = t <= end ? last : std::nan("");
             }
             return values;
         }
@@ -255,14 +261,15 @@ std::optional<RigidTrajectory> motion_of_features(const Data& d, const JointFitC
 /// child's centroid), radius, joint values (the axis sign makes the largest excursion positive)
 /// and travel.
 void set_geometry(JointFitResult& result, const Eigen::Vector3d& axis, const Eigen::Vector3d& point,
-                  const Data& d, const RigidTrajectory* poses) {
+                  const Data& d, const RigidTrajectory* poses, const JointFitConfig& config) {
     result.axis = axis;
     result.origin = d.centroid;
     if (result.type == JointType::Revolute) {
         result.origin = point + result.axis.dot(d.centroid - point) * result.axis;
         result.radius = (d.centroid - result.origin).norm();
     }
-    result.values = joint_values(result.type, result.axis, point, d, poses);
+    result.values =
+        joint_values(result.type, result.axis, point, d, poses, config.max_trailing_hold);
     const auto range = detail::finite_range(result.values);
     if (range && std::abs(range->first) > std::abs(range->second)) {  // largest excursion positive
         result.axis = -result.axis;
@@ -331,7 +338,7 @@ JointFitResult fit(const Data& d, const RigidTrajectory* poses, const JointFitCo
 
     // Geometry and configuration tracking for the chosen type.
     const Hypothesis& chosen = hyp[idx(result.type)];
-    set_geometry(result, chosen.axis, chosen.point, d, poses);
+    set_geometry(result, chosen.axis, chosen.point, d, poses, config);
     result.num_trajectories = static_cast<int>(d.trajs.size());
     result.num_observations = d.num_obs;
     result.ok = true;
@@ -352,16 +359,19 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
     // frames the child moved) the circles' axis stays.
     const auto range = detail::finite_range(result.values);
     if (!range || range->second - range->first < config.min_rotation_for_poses) return;
-    // The angles to start from in every frame: before the child's first pose, the angle there.
+    // The angles to start from in every frame: before the child's first pose the angle there,
+    // after its last the angle there (its features seen then still hold on the hinge).
     std::vector<double> angles = result.values;
-    const auto first = std::find_if(angles.begin(), angles.end(),
-                                    [](double x) { return std::isfinite(x); });
+    const auto finite = [](double x) { return std::isfinite(x); };
+    const auto first = std::find_if(angles.begin(), angles.end(), finite);
     std::fill(angles.begin(), first, *first);
+    const auto last = std::find_if(angles.rbegin(), angles.rend(), finite);
+    std::fill(angles.rbegin(), last, *last);
     const detail::RevoluteRefinement r = detail::refine_revolute(
         d.key, angles, {result.axis, result.origin}, config.noise_sigma,
         config.inlier_threshold / config.noise_sigma, config.max_hinge_observations);
     if (!r.ok) return;
-    set_geometry(result, r.axis.direction, r.axis.point, d, poses);
+    set_geometry(result, r.axis.direction, r.axis.point, d, poses, config);
     result.axis_refined = true;
     result.num_off_hinge = r.num_discounted;
 }
@@ -381,6 +391,7 @@ bool JointFitConfig::is_valid(std::string* why) const {
     if (!(workspace_extent > 0.0)) return fail("workspace_extent must be positive [m]");
     if (!(max_radius > 0.0)) return fail("max_radius must be positive [m]");
     if (!(keyframe_motion >= 0.0)) return fail("keyframe_motion must be >= 0 [m]");
+    if (max_trailing_hold < 0) return fail("max_trailing_hold must be >= 0 [frames]");
     if (ransac_iterations < 1) return fail("ransac_iterations must be at least 1");
     if (max_trajectories < 1) return fail("max_trajectories must be at least 1");
     if (min_observations < 3) return fail("min_observations must be at least 3");

@@ -125,8 +125,11 @@ TEST(CliRun, DoorIsOneRevoluteJointWithinBounds) {
 
 // The target for revolute axes on simulated scenes: the hinge within 1 cm, as `articulate eval`
 // scores it (docs/eval.md: at the true axis point nearest the centroid of the door's features,
-// bodies matched by feature overlap with the rendered labels), and the door's angle tracked in
-// every frame although it is seen edge-on half-way.
+// bodies matched by feature overlap with the rendered labels), and the door's angle tracked
+// while it has poses. It has none after it turns edge-on (frame 35 of 60: every feature of its
+// is lost there, and those found on it afterwards are not joined to it); its value is unknown
+// from there, where the last one used to be held (RMSE 3.6 deg over 60 frames, up to 10 deg
+// off; measured now 0.21 deg over 35).
 TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
     Scene& door = simulated("door");
     const DefaultRun& r = default_run(door);
@@ -146,8 +149,8 @@ TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
         joint["value_rmse"].get<double>());
     EXPECT_LT(joint["axis_angle_error_deg"].get<double>(), 2.0);
     EXPECT_LT(joint["axis_position_error_m"].get<double>(), 0.01);
-    EXPECT_EQ(joint["value_frames"].get<int>(), door.truth.num_frames());
-    EXPECT_LT(joint["value_rmse"].get<double>(), 8.0);  // [deg]; the door turns by 63 deg
+    EXPECT_GE(joint["value_frames"].get<int>(), door.truth.num_frames() / 2);
+    EXPECT_LT(joint["value_rmse"].get<double>(), 2.0);  // [deg]; the door turns by 63 deg
 }
 
 // The clustering splits the door (features that slid as it turned edge-on form a cluster of

@@ -339,7 +339,10 @@ TEST(JointFit, TiltedPosesAndSlidingFeaturesDoNotTiltTheAxis) {
 // Poses of the child only from frame 15 (a lid that comes into view late): its values before
 // are unknown (NaN), not the value at frame 15; from there on they are the true angle since
 // frame 15, and the hinge is still refined.
-TEST(JointFit, NoValuesBeforeTheChildsFirstPose) {
+// Poses in frames 15-31 but for a gap at 24-26: no values before 15 or after 31 (unknown: eight
+// frames follow, more than max_trailing_hold), the value at 23 held over the gap, the true
+// angle (relative to frame 15) elsewhere. Poses up to frame 36: the last three frames hold.
+TEST(JointFit, NoValuesBeforeTheChildsFirstPoseOrAfterItsLast) {
     const Eigen::Vector3d a(0.0, 1.0, 0.0), p(-0.3, 0.0, 2.0);
     std::mt19937 rng(4);
     const auto features = test::patch({-0.28, -0.4, 2.0}, {0.6, 0, 0}, {0, 0.8, 0}, 20, rng);
@@ -348,7 +351,7 @@ TEST(JointFit, NoValuesBeforeTheChildsFirstPose) {
     RigidTrajectory poses;
     for (size_t t = 0; t < angles.size(); ++t) {
         m.push_back(test::rotation_about(a, p, angles[t]));
-        poses.push_back(m.back(), t >= 15);
+        poses.push_back(m.back(), t >= 15 && t <= 31 && (t < 24 || t > 26));
     }
     const JointFitResult r =
         fit_joint(test::kinect_measure(test::apply_motion(features, m), rng), poses,
@@ -356,12 +359,31 @@ TEST(JointFit, NoValuesBeforeTheChildsFirstPose) {
     ASSERT_EQ(r.type, JointType::Revolute);
     EXPECT_TRUE(r.axis_refined);
     ASSERT_EQ(r.values.size(), angles.size());
-    for (size_t t = 0; t < 15; ++t) EXPECT_TRUE(std::isnan(r.values[t])) << t;
+    for (size_t t = 0; t < angles.size(); ++t) {
+        if (t < 15 || t > 31) {
+            EXPECT_TRUE(std::isnan(r.values[t])) << t;
+        } else if (t >= 24 && t <= 26) {
+            EXPECT_EQ(r.values[t], r.values[23]) << t;
+        } else {
+            EXPECT_NEAR(r.values[t], angles[t] - angles[15], 1.0 * kDeg) << t;
+        }
+    }
     EXPECT_EQ(r.values[15], 0.0);
-    for (size_t t = 15; t < angles.size(); ++t)
-        EXPECT_NEAR(r.values[t], angles[t] - angles[15], 1.0 * kDeg) << t;
     EXPECT_LT(test::axis_angle_deg(r.axis, a), 1.0);
-    EXPECT_NEAR(r.travel / r.radius, angles.back() - angles[15], 1.0 * kDeg);
+    EXPECT_NEAR(r.travel / r.radius, angles[31] - angles[15], 1.0 * kDeg);
+
+    RigidTrajectory longer;
+    for (size_t t = 0; t < angles.size(); ++t) longer.push_back(m[t], t >= 15 && t <= 36);
+    const JointFitResult held = fit_joint(test::apply_motion(features, m), longer, JointFitConfig{});
+    ASSERT_EQ(held.values.size(), angles.size());
+    for (size_t t = 37; t < angles.size(); ++t) EXPECT_EQ(held.values[t], held.values[36]) << t;
+    EXPECT_NEAR(held.values[36], angles[36] - angles[15], 1e-6);
+
+    JointFitConfig bad;
+    bad.max_trailing_hold = -1;
+    std::string why;
+    EXPECT_FALSE(bad.is_valid(&why));
+    EXPECT_NE(why.find("max_trailing_hold"), std::string::npos);
 }
 
 TEST(JointFit, FreeMotionIsDisconnected) {

@@ -45,6 +45,11 @@ struct JointFitConfig {
     /// 1.2 mm, at half the cost.
     int max_hinge_observations = 300;
     double min_rotation_for_poses = 0.05;  ///< [rad] poses give the revolute axis beyond this
+    /// [frames] After the child's last pose its joint values are unknown (NaN) when more than
+    /// this many frames follow: a door whose features were all lost as it turned edge-on went on
+    /// turning. Fewer, a pose fit that failed in the last frames, hold the last value, as the
+    /// gaps between poses do.
+    int max_trailing_hold = 5;
     uint64_t seed = 1;
 
     bool is_valid(std::string* why = nullptr) const;
