@@ -39,8 +39,10 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.max_features) c.klt.max_features = c.sift.klt.max_features = *o.max_features;
     if (o.detection_grid) c.klt.detection_grid = c.sift.klt.detection_grid = *o.detection_grid;
     if (o.redetect_interval) c.klt.redetect_interval = *o.redetect_interval;
-    if (o.trim_before_loss) c.klt.trim_before_loss = *o.trim_before_loss;
-    if (o.max_point_speed) c.klt.max_point_speed = *o.max_point_speed;
+    // The tracking options hold for the KLT tracker of the SIFT mode too (between keyframes).
+    if (o.trim_before_loss)
+        c.klt.trim_before_loss = c.sift.klt.trim_before_loss = *o.trim_before_loss;
+    if (o.max_point_speed) c.klt.max_point_speed = c.sift.klt.max_point_speed = *o.max_point_speed;
     if (o.min_feature_inlier_share)
         c.motion.min_feature_inlier_share = *o.min_feature_inlier_share;
     if (o.min_joint_inlier_share) c.joint_check.min_share = *o.min_joint_inlier_share;

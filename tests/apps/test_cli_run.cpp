@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <regex>
 #include <nlohmann/json.hpp>
 #include <tuple>
 
@@ -312,6 +313,20 @@ TEST(CliRun, SiftModeRunsThroughAnOccludingArm) {
     EXPECT_EQ(m.num_frames(), box.truth.num_frames());
     EXPECT_GE(m.bodies.at(0).num_features, 100);
     EXPECT_NE(r.err.find("tracking (sift)"), std::string::npos);
+    // The depth-jump check holds between keyframes too (windows on the arm that stop on the
+    // table behind it), and --max-point-speed reaches it.
+    const auto jumps = [](const std::string& summary) {
+        std::smatch found;
+        return std::regex_search(summary, found, std::regex("(\\d+) lost at a depth jump"))
+                   ? std::stoi(found[1])
+                   : -1;
+    };
+    EXPECT_GT(jumps(r.out), 0) << r.out;
+    const auto off = run_cli({"run", box.seq.string(), "--out", (out / "off").string(),
+                              "--tracker", "sift", "--overlay-every", "0", "--max-point-speed",
+                              "0"});
+    ASSERT_EQ(off.exit_code, 0) << off.err;
+    EXPECT_EQ(jumps(off.out), 0) << off.out;
 }
 
 TEST(CliRun, SiftModeFindsTheDoorJoint) {
