@@ -267,7 +267,7 @@ TEST(KltTracker, FeaturesFailingTheCheckLoseTheirLastObservations) {
 TEST(KltTracker, FeaturesWhosePointJumpsInDepthEndThere) {
     PinholeCamera cam;
     const cv::Mat tex = random_texture(cam.width, cam.height, 6);
-    const auto run = [&](double jump, double max_speed) {
+    const auto run = [&](double jump, double max_speed, bool stamped = true) {
         tracking::KltConfig c;
         c.max_point_speed = max_speed;
         c.trim_before_loss = 2;
@@ -276,7 +276,9 @@ TEST(KltTracker, FeaturesWhosePointJumpsInDepthEndThere) {
         tracking::KltTracker tracker(cam, c);
         for (int t = 0; t < 10; ++t) {
             const float z = static_cast<float>(1.0 + 0.05 * t + (t >= 6 ? jump : 0.0));
-            tracker.add_frame(make_frame(t, tex, cv::Mat(cam.height, cam.width, CV_32FC1, z)));
+            RgbdFrame f = make_frame(t, tex, cv::Mat(cam.height, cam.width, CV_32FC1, z));
+            if (!stamped) f.timestamp = 0.0;  // no timestamps: 30 frames a second assumed
+            tracker.add_frame(f);
         }
         return std::make_pair(tracker.tracks(), tracker.stats());
     };
@@ -297,6 +299,10 @@ TEST(KltTracker, FeaturesWhosePointJumpsInDepthEndThere) {
                 EXPECT_EQ(jumped.at(f, t).point, smooth.at(f, t).point);
             }
         }
+
+    // Frames without timestamps (all 0) are taken at 30 a second: the same outcome.
+    EXPECT_EQ(run(0.0, 3.0, false).second.lost_depth_jump, 0);
+    EXPECT_EQ(run(0.5, 3.0, false).second.lost_depth_jump, smooth.num_features());
 
     const auto [unchecked, unchecked_stats] = run(0.5, 0.0);
     EXPECT_EQ(unchecked_stats.lost_depth_jump, 0);
