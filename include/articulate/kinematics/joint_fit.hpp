@@ -41,9 +41,11 @@ struct JointFitConfig {
     /// Observations in the coaxial-circle refinement (subsampled).
     int max_refine_observations = 600;
     /// Observations in the revolute refinement over all trajectories (those of evenly spaced
-    /// frames): on 18 simulated sequences 300 and 600 gave the same axes within 0.7 deg and
-    /// 1.2 mm, at half the cost.
-    int max_hinge_observations = 300;
+    /// frames). The simulated scenes' hinges have 300 to 450 at their keyframes: a cap of 300
+    /// used every other keyframe, 450 uses all of them, and the 45-frame microwave door's axis
+    /// came 2.5 -> 1.4 deg, the laptop lid's 10.1 -> 9.3 mm off; 600 gave the same axes as 450
+    /// (BENCHMARK.md). The benchmark's 150-frame hinge costs 0.05 ms more than with 300.
+    int max_hinge_observations = 450;
     double min_rotation_for_poses = 0.05;  ///< [rad] poses give the revolute axis beyond this
     /// [frames] After the child's last pose its joint values are unknown (NaN) when more than
     /// this many frames follow: a door whose features were all lost as it turned edge-on went on
