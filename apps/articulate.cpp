@@ -77,6 +77,10 @@ void add_run(CLI::App& app, Action& action) {
                     "after the joints, leave out features their body's revolute or prismatic "
                     "joint explains (within 1 cm) in fewer than this share of frames, and "
                     "estimate again (default 0.9; 0: off)");
+    cmd->add_flag("--no-free-motion-test", opts->no_free_motion_test,
+                  "keep a revolute joint to the static body even when free motion (the "
+                  "hinge's poses with a slow drift) explains the child better: a body pushed "
+                  "and turned on the table");
     cmd->add_option("--keyframe-interval", opts->keyframe_interval,
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,

@@ -30,6 +30,7 @@ struct RunOptions {
     std::optional<double> max_point_speed;  ///< [m/s]
     std::optional<double> min_feature_inlier_share;
     std::optional<double> min_joint_inlier_share;
+    bool no_free_motion_test = false;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;
     std::optional<int> smoothing_half_window;

@@ -46,6 +46,7 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.min_feature_inlier_share)
         c.motion.min_feature_inlier_share = *o.min_feature_inlier_share;
     if (o.min_joint_inlier_share) c.joint_check.min_share = *o.min_joint_inlier_share;
+    if (o.no_free_motion_test) c.kinematics.joint.test_free_motion = false;
     if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
     if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
     if (o.smoothing_half_window) c.segmentation.smoothing_half_window = *o.smoothing_half_window;
@@ -89,6 +90,9 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
         out << "; " << r.num_joint_checks_undone
             << (r.num_joint_checks_undone == 1 ? " joint check pass" : " joint check passes")
             << " undone (the tree changed or the joints explained the rest no better)";
+    if (r.num_free_motion > 0)
+        out << "; " << r.num_free_motion << (r.num_free_motion == 1 ? " body" : " bodies")
+            << " moved freely rather than on a hinge (typed disconnected)";
     out << "\n";
     out << "bodies: " << r.model.bodies.size() << "\n";
     for (const Body& b : r.model.bodies)

@@ -346,12 +346,15 @@ JointFitResult fit(const Data& d, const RigidTrajectory* poses, const JointFitCo
     return result;
 }
 
+/// The free-motion test's loss scale in measured noise sigmas: the refinement's 3 sigma.
+constexpr double kFreeMotionLossScale = 3.0;
+
 /// A revolute joint's axis from every trajectory under the hinge constraint
 /// (detail::refine_revolute), started from the fitted axis and joint values: the poses' screw
 /// axis carries their errors (features that slid along a door's edge tilt every frame's fit
 /// the same way), which the refinement discounts. The type and its evidence stay as fitted.
 void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& config,
-            JointFitResult& result) {
+            JointFitResult& result, bool static_parent = true) {
     if (!result.ok || result.type != JointType::Revolute || !config.refine || d.trajs.size() < 3 ||
         result.values.empty())
         return;
@@ -374,9 +377,43 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
     set_geometry(result, r.axis.direction, r.axis.point, d, poses, config);
     result.axis_refined = true;
     result.num_off_hinge = r.num_discounted;
+
+    // The hinge against free motion (Katz 2013's "else disconnected" as a model of its own),
+    // for a child of the static body: a body pushed and turned on the table draws smooth arcs
+    // that the circle models fit within the configured noise, and the uniform-workspace model
+    // of "disconnected" never wins against them (docs/kinematics.md). Against a moving parent
+    // the parent's pose errors move the child in the parent's frame, and the drift takes them
+    // up: with the test on every parent, one of five simulated laptop lids went free on its
+    // base.
+    if (!static_parent) return;
+    const double delta_bic =
+        detail::free_motion_bic_difference(r, config.free_motion_min_sigma, kFreeMotionLossScale);
+    if (!std::isfinite(delta_bic)) return;
+    result.free_motion_probability = 1.0 / (1.0 + std::exp(std::min(0.5 * delta_bic, 700.0)));
+    if (config.test_free_motion) apply_free_motion(result);
 }
 
 }  // namespace
+
+bool apply_free_motion(JointFitResult& result) {
+    const double p = result.free_motion_probability;
+    if (!result.ok || !std::isfinite(p)) return false;
+    for (JointType t : kJointTypes) result.probabilities[t] *= 1.0 - p;
+    result.probabilities[JointType::Disconnected] += p;
+    if (result.type == JointType::Disconnected ||
+        result.probabilities[JointType::Disconnected] <= result.probabilities[result.type]) {
+        result.confidence = result.probabilities[result.type];
+        return false;
+    }
+    result.type = JointType::Disconnected;
+    result.confidence = result.probabilities[JointType::Disconnected];
+    result.axis_refined = false;
+    result.num_off_hinge = 0;
+    result.radius = 0.0;
+    result.travel = 0.0;
+    result.values.assign(result.values.size(), 0.0);
+    return true;
+}
 
 bool JointFitConfig::is_valid(std::string* why) const {
     auto fail = [why](const char* m) {
@@ -392,6 +429,7 @@ bool JointFitConfig::is_valid(std::string* why) const {
     if (!(max_radius > 0.0)) return fail("max_radius must be positive [m]");
     if (!(keyframe_motion >= 0.0)) return fail("keyframe_motion must be >= 0 [m]");
     if (max_trailing_hold < 0) return fail("max_trailing_hold must be >= 0 [frames]");
+    if (!(free_motion_min_sigma > 0.0)) return fail("free_motion_min_sigma must be positive [m]");
     if (ransac_iterations < 1) return fail("ransac_iterations must be at least 1");
     if (max_trajectories < 1) return fail("max_trajectories must be at least 1");
     if (min_observations < 3) return fail("min_observations must be at least 3");
@@ -449,9 +487,9 @@ JointFitResult fit_joint_chosen(const std::vector<Traj>& chosen, const Trajector
 }
 
 void refine_joint_chosen(const Data& data, const RigidTrajectory& T_parent_child,
-                         const JointFitConfig& config, JointFitResult& result) {
+                         const JointFitConfig& config, JointFitResult& result, bool static_parent) {
     if (!config.is_valid()) return;
-    refine(data, &T_parent_child, config, result);
+    refine(data, &T_parent_child, config, result, static_parent);
 }
 
 }  // namespace detail

@@ -282,8 +282,8 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
             // the rest of a pair's fit); the tree was chosen on the fits without it.
             if (const auto in = revolute_inputs.find({best_u, best_v});
                 in != revolute_inputs.end() && r.type == JointType::Revolute)
-                detail::refine_joint_chosen(in->second->data, in->second->relative, config.joint,
-                                            r);
+                detail::refine_joint_chosen(in->second->data, in->second->relative, config.joint, r,
+                                            best_u == 0);
             result.model.joints.push_back(
                 to_model_joint(best_u, best_v, r, T_camera_body[static_cast<size_t>(best_u)]));
         } else {
@@ -304,6 +304,22 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
     result.ok = result.model.is_tree(&why);
     result.message = result.ok ? "ok" : "internal error: not a tree: " + why;
     return result;
+}
+
+int apply_free_motion(KinematicsResult& kin, const std::vector<RigidTrajectory>& T_camera_body) {
+    int retyped = 0;
+    for (Joint& j : kin.model.joints) {
+        const auto it =
+            std::find(kin.pair_ids.begin(), kin.pair_ids.end(), std::make_pair(j.parent, j.child));
+        if (it == kin.pair_ids.end() || j.parent < 0 ||
+            j.parent >= static_cast<int>(T_camera_body.size()))
+            continue;
+        JointFitResult& r = kin.pairs[static_cast<size_t>(it - kin.pair_ids.begin())];
+        if (r.type != j.type || !std::isfinite(r.free_motion_probability)) continue;
+        retyped += kinematics::apply_free_motion(r) ? 1 : 0;
+        j = to_model_joint(j.parent, j.child, r, T_camera_body[static_cast<size_t>(j.parent)]);
+    }
+    return retyped;
 }
 
 }  // namespace articulate::kinematics

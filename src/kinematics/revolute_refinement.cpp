@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "articulate/motion/rigid_fit.hpp"
+
 namespace articulate::kinematics::detail {
 
 namespace {
@@ -16,6 +18,228 @@ struct Obs {
     int slot;
     Eigen::Vector3d y;
 };
+
+/// The alternations of the free-motion test (hinge_residuals, drift_residuals) stop after this
+/// many rounds or once a round lowers the robust cost by less than this share: the test asks
+/// which model wins by tens of BIC units, not the last digit of either.
+constexpr int kAlternations = 6;
+constexpr double kSettled = 1e-3;
+
+/// The hinge's residuals after the same kind of alternation as drift_residuals, with
+/// the axis (a, p) held: every frame's angle in closed form (the weighted least-squares turn
+/// about the axis, atan2 of the summed sine and cosine terms), then the points' weighted means.
+/// The Levenberg-Marquardt steps of the refinement move an angle little when the Cauchy loss has
+/// all but discounted its frame (the angle it started from was far off); the free model's
+/// per-frame Kabsch fits would not be held back so, and the comparison would favour it for the
+/// optimizer's sake, not the data's. Returns the squared residual of every observation [m^2];
+/// theta and x are left at the solution.
+std::vector<double> hinge_residuals(const std::vector<Obs>& obs, size_t frames,
+                                    const Eigen::Vector3d& a, const Eigen::Vector3d& p,
+                                    std::vector<double>& theta, std::vector<Eigen::Vector3d>& x,
+                                    const std::vector<size_t>& first, double s2, double c2) {
+    const auto frame_of = [frames](const Obs& o) {
+        return o.slot < 0 ? frames - 1 : static_cast<size_t>(o.slot);
+    };
+    std::vector<Eigen::Matrix3d> R(frames);
+    const auto rotations = [&] {
+        for (size_t f = 0; f < frames; ++f)
+            R[f] = Eigen::AngleAxisd(theta[f], a).toRotationMatrix();
+    };
+    // The Cauchy weights, and the reweighted squares they give as the stopping measure (each
+    // round of reweighted least squares lowers the robust cost; its logarithms are not needed
+    // to see it settle).
+    std::vector<double> w(obs.size());
+    const auto cost_and_weights = [&] {
+        double cost = 0.0;
+        for (size_t u = 0; u < obs.size(); ++u) {
+            const size_t f = frame_of(obs[u]);
+            const double s = s2 * (obs[u].y - p - R[f] * (x[obs[u].traj] - p)).squaredNorm();
+            w[u] = 1.0 / (1.0 + s / c2);
+            cost += w[u] * s;
+        }
+        return cost;
+    };
+    rotations();
+    double cost = cost_and_weights();
+    std::vector<double> sc(frames), ss(frames);
+    for (int iteration = 0; iteration < kAlternations; ++iteration) {
+        // R(theta) q = (a.q) a + cos(theta) q_perp + sin(theta) a x q_perp: the weighted sum of
+        // v . R q is maximal at theta = atan2(sum w v . (a x q_perp), sum w v . q_perp).
+        std::fill(sc.begin(), sc.end(), 0.0);
+        std::fill(ss.begin(), ss.end(), 0.0);
+        for (size_t u = 0; u < obs.size(); ++u) {
+            const size_t f = frame_of(obs[u]);
+            const Eigen::Vector3d q = x[obs[u].traj] - p, v = obs[u].y - p;
+            const Eigen::Vector3d q_perp = q - a.dot(q) * a;
+            sc[f] += w[u] * v.dot(q_perp);
+            ss[f] += w[u] * v.dot(a.cross(q_perp));
+        }
+        for (size_t f = 0; f < frames; ++f)
+            if (sc[f] != 0.0 || ss[f] != 0.0) theta[f] = std::atan2(ss[f], sc[f]);
+        rotations();
+        for (size_t i = 0; i + 1 < first.size(); ++i) {
+            Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+            double ws = 0.0;
+            for (size_t u = first[i]; u < first[i + 1]; ++u) {
+                sum += w[u] * (R[frame_of(obs[u])].transpose() * (obs[u].y - p));
+                ws += w[u];
+            }
+            if (ws > 0.0) x[i] = p + sum / ws;
+        }
+        const double next = cost_and_weights();
+        const bool settled = !(std::abs(cost - next) > kSettled * cost);
+        cost = next;
+        if (settled) break;
+    }
+    std::vector<double> e2(obs.size());
+    for (size_t u = 0; u < obs.size(); ++u)
+        e2[u] = (obs[u].y - p - R[frame_of(obs[u])] * (x[obs[u].traj] - p)).squaredNorm();
+    return e2;
+}
+
+using Poses = std::vector<Pose, Eigen::aligned_allocator<Pose>>;
+
+/// Degree of the drift polynomial of the free-motion alternative (drift_residuals): its 6 x 3
+/// parameters against the hinge's, a cubic's turn and bend cover a push that also turns.
+constexpr int kDriftDegree = 3;
+
+/// Coordinates of a small rigid motion D for the drift: the axis times the sine of the angle
+/// (the skew part of the rotation: no trigonometry; se3_log and se3_exp took about half of the
+/// test's time) and the translation. drift_pose inverts them for angles under 90 deg.
+Vector6d drift_coordinates(const Pose& D) {
+    const Eigen::Matrix3d& R = D.linear();
+    Vector6d c;
+    c << 0.5 * (R(2, 1) - R(1, 2)), 0.5 * (R(0, 2) - R(2, 0)), 0.5 * (R(1, 0) - R(0, 1)),
+        D.translation();
+    return c;
+}
+
+Pose drift_pose(const Vector6d& c) {
+    const Eigen::Vector3d w = c.head<3>();
+    const double s = w.norm();
+    Pose D = Pose::Identity();
+    if (s > 0.0)
+        D.linear() = Eigen::AngleAxisd(std::asin(std::min(s, 1.0)), w / s).toRotationMatrix();
+    D.translation() = c.tail<3>();
+    return D;
+}
+
+/// The free-motion alternative to the hinge (Katz 2013 Sec. IV-D's "else disconnected" made a
+/// model of its own, compared by its fit as Sturm 2011 Sec. 4 compares every candidate): the
+/// child's pose in every frame is the hinge's, H_f, times a slow drift D(delta(s_f)), delta a
+/// polynomial of degree kDriftDegree in the frame's time s_f (scaled to [-1, 1]), one per
+/// coordinate of drift_coordinates; its constant term is the points' gauge. A body pushed and
+/// turned on the table departs from the best hinge smoothly over the push; a pose of its own in
+/// every frame would also take up the per-frame errors that depth quantisation gives a hinged
+/// door (about 1 cm steps at 2 m, the same for neighbouring features), and call the door free.
+/// Fitted by alternation from the hinge's solution: every frame's pose by a weighted Kabsch fit
+/// (Umeyama 1991 with weights, motion::best_rotation; Eigen::umeyama takes none), its departure
+/// from the hinge smoothed by the polynomial's weighted least squares, the points' weighted
+/// means under the smoothed poses, the weights those of the Cauchy loss at the current
+/// residuals. Returns the squared residual of every observation [m^2] in the best state visited.
+std::vector<double> drift_residuals(const std::vector<Obs>& obs, const Poses& H,
+                                    const std::vector<double>& time, std::vector<Eigen::Vector3d> x,
+                                    const std::vector<size_t>& first, double s2, double c2) {
+    constexpr int nb = kDriftDegree + 1;
+    using Basis = Eigen::Matrix<double, nb, 1>;
+    const size_t frames = H.size();
+    const auto frame_of = [frames](const Obs& o) {
+        return o.slot < 0 ? frames - 1 : static_cast<size_t>(o.slot);
+    };
+    Poses T = H, T_inverse(H.size());  // the smoothed poses
+    const auto powers = [](double t) {
+        Basis b;
+        b(0) = 1.0;
+        for (int k = 1; k < nb; ++k) b(k) = b(k - 1) * t;
+        return b;
+    };
+    std::vector<double> w(obs.size());
+    const auto cost_and_weights = [&] {
+        double cost = 0.0;
+        for (size_t u = 0; u < obs.size(); ++u) {
+            const double s = s2 * (obs[u].y - T[frame_of(obs[u])] * x[obs[u].traj]).squaredNorm();
+            cost += c2 * std::log1p(s / c2);
+            w[u] = 1.0 / (1.0 + s / c2);
+        }
+        return cost;
+    };
+    double cost = cost_and_weights();
+    // The alternation's smoothing step is no exact minimisation: the best state visited is
+    // kept, which the hinge itself (no drift, the start) bounds.
+    const auto squared_residuals = [&] {
+        std::vector<double> e2(obs.size());
+        for (size_t u = 0; u < obs.size(); ++u)
+            e2[u] = (obs[u].y - T[frame_of(obs[u])] * x[obs[u].traj]).squaredNorm();
+        return e2;
+    };
+    std::vector<double> best = squared_residuals();
+    double best_cost = cost;
+    std::vector<double> sw(frames);
+    std::vector<Eigen::Vector3d> sx(frames), sy(frames);
+    std::vector<Eigen::Matrix3d> sigma(frames);
+    std::vector<Vector6d> delta(frames);
+    for (int iteration = 0; iteration < kAlternations; ++iteration) {
+        // Every frame's own pose: the weighted cross-covariance of the points and observations.
+        std::fill(sw.begin(), sw.end(), 0.0);
+        std::fill(sx.begin(), sx.end(), Eigen::Vector3d::Zero());
+        std::fill(sy.begin(), sy.end(), Eigen::Vector3d::Zero());
+        std::fill(sigma.begin(), sigma.end(), Eigen::Matrix3d::Zero());
+        for (size_t u = 0; u < obs.size(); ++u) {
+            const size_t f = frame_of(obs[u]);
+            sw[f] += w[u];
+            sx[f] += w[u] * x[obs[u].traj];
+            sy[f] += w[u] * obs[u].y;
+        }
+        for (size_t f = 0; f < frames; ++f)
+            if (sw[f] > 0.0) {
+                sx[f] /= sw[f];
+                sy[f] /= sw[f];
+            }
+        for (size_t u = 0; u < obs.size(); ++u) {
+            const size_t f = frame_of(obs[u]);
+            sigma[f].noalias() += w[u] * (obs[u].y - sy[f]) * (x[obs[u].traj] - sx[f]).transpose();
+        }
+        // Its departure from the hinge, and the polynomial through the departures.
+        Eigen::Matrix<double, nb, nb> A = Eigen::Matrix<double, nb, nb>::Zero();
+        Eigen::Matrix<double, nb, 6> b = Eigen::Matrix<double, nb, 6>::Zero();
+        for (size_t f = 0; f < frames; ++f) {
+            if (!(sw[f] > 0.0)) continue;
+            Pose own = Pose::Identity();
+            own.linear() = motion::best_rotation(sigma[f]);
+            own.translation() = sy[f] - own.linear() * sx[f];
+            delta[f] = drift_coordinates(H[f].inverse() * own);
+            const Basis basis = powers(time[f]);
+            A.noalias() += sw[f] * basis * basis.transpose();
+            b.noalias() += sw[f] * basis * delta[f].transpose();
+        }
+        const Eigen::LDLT<Eigen::Matrix<double, nb, nb>> ldlt(A);
+        const Eigen::Matrix<double, nb, 6> coef = ldlt.solve(b);
+        if (ldlt.info() != Eigen::Success || !coef.allFinite()) break;
+        for (size_t f = 0; f < frames; ++f) {
+            T[f] = H[f] * drift_pose(coef.transpose() * powers(time[f]));
+        }
+        // The points: the weighted mean of their observations mapped back by the poses.
+        for (size_t f = 0; f < frames; ++f) T_inverse[f] = T[f].inverse();
+        for (size_t i = 0; i + 1 < first.size(); ++i) {
+            Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+            double ws = 0.0;
+            for (size_t u = first[i]; u < first[i + 1]; ++u) {
+                sum += w[u] * (T_inverse[frame_of(obs[u])] * obs[u].y);
+                ws += w[u];
+            }
+            if (ws > 0.0) x[i] = sum / ws;
+        }
+        const double next = cost_and_weights();
+        if (next < best_cost) {
+            best_cost = next;
+            best = squared_residuals();
+        }
+        const bool settled = !(std::abs(cost - next) > kSettled * cost);
+        cost = next;
+        if (settled) break;
+    }
+    return best;
+}
 
 }  // namespace
 
@@ -277,7 +501,48 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
     for (const Obs& o : obs)
         out.num_discounted +=
             inv_sigma * (o.y - p - rotation_of(o) * (x[o.traj] - p)).norm() > loss_scale ? 1 : 0;
+    // The free-motion alternative, from the hinge's solution.
+    out.num_frames = K + 1;
+    for (size_t i = 0; i < N; ++i) out.num_trajectories += first[i + 1] > first[i] ? 1 : 0;
+    std::vector<double> theta(th);
+    theta.push_back(anchor_angle);  // index K: the anchor frame, as in R
+    out.hinge_e2 = hinge_residuals(obs, R.size(), a, p, theta, x, first, s2, c2);
+    Poses H(R.size());
+    std::vector<double> time(R.size());
+    const double f0 = used_frames.front(), f1 = used_frames.back();
+    for (int f : used_frames) {
+        const size_t k = static_cast<size_t>(f == anchor ? K : slot[static_cast<size_t>(f)]);
+        H[k] = Pose::Identity();
+        H[k].linear() = Eigen::AngleAxisd(theta[k], a).toRotationMatrix();
+        H[k].translation() = p - H[k].linear() * p;
+        time[k] = f1 > f0 ? 2.0 * (f - f0) / (f1 - f0) - 1.0 : 0.0;
+    }
+    out.free_e2 = drift_residuals(obs, H, time, x, first, s2, c2);
+    out.drift_degree = kDriftDegree;
     return out;
+}
+
+// Both models on the same observations with the same loss: -2 log-likelihood differences are
+// the cost differences; the free model has 6 parameters per degree of its drift more (the
+// constant term is the points' gauge). The noise is measured, not the configured 5 mm: the
+// simulated and Kinect residuals within 1.5 m are 1-1.5 mm, so a misfit of 3 mm that the
+// configured noise calls nothing is 2-3 sigma here. The median of chi^2 with 3 degrees of
+// freedom is 2.366 sigma^2.
+double free_motion_bic_difference(const RevoluteRefinement& r, double min_sigma,
+                                  double loss_scale) {
+    const size_t n = r.free_e2.size();
+    if (n == 0 || r.hinge_e2.size() != n || r.num_frames < 2) return std::nan("");
+    std::vector<double> e2 = r.free_e2;
+    std::nth_element(e2.begin(), e2.begin() + static_cast<long>(n / 2), e2.end());
+    const double s2 = std::max(e2[n / 2] / 2.366, min_sigma * min_sigma);
+    const double c2 = loss_scale * loss_scale;
+    double hinge = 0.0, free = 0.0;
+    for (size_t u = 0; u < n; ++u) {
+        hinge += c2 * std::log1p(r.hinge_e2[u] / (s2 * c2));
+        free += c2 * std::log1p(r.free_e2[u] / (s2 * c2));
+    }
+    const double extra_params = 6.0 * r.drift_degree;
+    return free - hinge + extra_params * std::log(static_cast<double>(n));
 }
 
 }  // namespace articulate::kinematics::detail

@@ -23,6 +23,15 @@ struct RevoluteRefinement {
     /// Observations more than `loss_scale` noise sigmas off the refined model: the ones the
     /// Cauchy loss discounted.
     int num_discounted = 0;
+    /// The free-motion alternative on the same observations: the hinge's poses times a slow
+    /// drift (a polynomial in time per coordinate of a small motion, drift_residuals in the
+    /// source). Per observation its squared residual [m^2] under the hinge and under free motion,
+    /// both after the same kind of alternation from the refined hinge; the frames and trajectories
+    /// the observations come from.
+    std::vector<double> hinge_e2, free_e2;
+    int num_frames = 0;
+    int num_trajectories = 0;
+    int drift_degree = 0;  ///< of the drift polynomial: 6 parameters per degree
 };
 
 /// trajectories: the child's points at keyframes; angles[f] the initial joint angle at frame f
@@ -32,5 +41,11 @@ struct RevoluteRefinement {
 RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectories,
                                    const std::vector<double>& angles, const AxisLine& initial,
                                    double noise_sigma, double loss_scale, int max_observations);
+
+/// BIC(free motion) - BIC(hinge) over the refinement's observations (docs/kinematics.md),
+/// both scored by the Cauchy loss of scale loss_scale noise sigmas, the noise sigma measured
+/// from the free-motion residuals (their median), but at least min_sigma [m]; NaN without
+/// observations. Negative: free motion explains the child better than the hinge.
+double free_motion_bic_difference(const RevoluteRefinement& r, double min_sigma, double loss_scale);
 
 }  // namespace articulate::kinematics::detail

@@ -35,8 +35,11 @@ JointFitResult fit_joint_chosen(const std::vector<std::vector<Eigen::Vector3d>>&
 
 /// The revolute axis of a fit_joint_chosen result refined from the same trajectories under the
 /// hinge constraint (what fit_joint does after its fit); other types are left as they are.
-/// Separate, so that estimate_kinematics refines only the joints of its tree.
+/// Separate, so that estimate_kinematics refines only the joints of its tree. static_parent:
+/// the parent is the static body, and the refined hinge is tested against free motion
+/// (JointFitConfig::test_free_motion).
 void refine_joint_chosen(const Data& data, const RigidTrajectory& T_parent_child,
-                         const JointFitConfig& config, JointFitResult& result);
+                         const JointFitConfig& config, JointFitResult& result,
+                         bool static_parent = true);
 
 }  // namespace articulate::kinematics::detail

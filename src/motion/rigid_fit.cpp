@@ -22,7 +22,7 @@ using Points = std::vector<Eigen::Vector3d>;
 /// is U S V^T whatever the signs of the singular vectors. Falls back to JacobiSVD when the two
 /// largest singular values are not well apart from zero (points close to a line: ill-posed
 /// either way, but then the same as Eigen's).
-Eigen::Matrix3d best_rotation(const Eigen::Matrix3d& sigma) {
+Eigen::Matrix3d rotation_of_covariance(const Eigen::Matrix3d& sigma) {
     const double scale = sigma.cwiseAbs().maxCoeff();
     if (scale > 0.0 && std::isfinite(scale)) {
         const Eigen::Matrix3d m = sigma / scale;
@@ -65,7 +65,7 @@ Pose umeyama_fit(const Points& src, const Points& dst, const std::vector<int>& i
                            (src[static_cast<size_t>(i)] - src_mean).transpose();
     sigma *= one_over_n;
     Pose T = Pose::Identity();
-    T.linear() = best_rotation(sigma);
+    T.linear() = rotation_of_covariance(sigma);
     T.translation() = dst_mean - T.linear() * src_mean;
     return T;
 }
@@ -111,6 +111,12 @@ std::vector<int> indices_of(const std::vector<bool>& mask) {
 }
 
 }  // namespace
+
+// Public for the kinematics stage's weighted fits; umeyama_fit calls the local version, which
+// the compiler inlines into its per-frame loop.
+Eigen::Matrix3d best_rotation(const Eigen::Matrix3d& sigma) {
+    return rotation_of_covariance(sigma);
+}
 
 bool RigidFitConfig::is_valid(std::string* why) const {
     auto fail = [why](const char* m) {

@@ -295,6 +295,12 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
 
     // Sec. IV-C and IV-D/E: body poses, joints and the tree; then merge rigidly joined bodies
     // and estimate again.
+    // The free-motion test waits for the last of the joint check's passes, and is skipped when
+    // the check is off: a door's cluster can hold features that slid along its edge, which a
+    // drifting pose follows better than the hinge does (the simulated microwave's door), and as
+    // a disconnected joint it would not be checked. It is applied once the loop below is done.
+    kinematics::KinematicsConfig loop_kinematics = config.kinematics;
+    loop_kinematics.joint.test_free_motion = false;
     int num_bodies = result.segmentation.num_bodies;
     motion::BodyPosesResult poses;
     kinematics::KinematicsResult kin;
@@ -323,7 +329,7 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
         Stopwatch kinematics_time;
         report("kinematics", 0, 1);
         kin = kinematics::estimate_kinematics(result.tracks, result.labels, poses.T_camera_body,
-                                              config.kinematics);
+                                              loop_kinematics);
         // Features the joints do not explain, though the poses did: the poses had leaned
         // toward them. Left out, the poses and joints are estimated again, and the pass is kept
         // only if the new joints explain the features that remain better than the old ones did
@@ -347,7 +353,7 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
                 motion::estimate_body_poses(result.tracks, labels, num_bodies, config.motion);
             check_pose_seconds += pose_time.seconds();
             kinematics::KinematicsResult next = kinematics::estimate_kinematics(
-                result.tracks, labels, next_poses.T_camera_body, config.kinematics);
+                result.tracks, labels, next_poses.T_camera_body, loop_kinematics);
             if (!next.ok || !same_tree(kin.model, next.model)) {
                 ++result.num_joint_checks_undone;
                 break;
@@ -397,6 +403,9 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
         result.message = "joint estimation failed: " + kin.message;
         return result;
     }
+    if (config.kinematics.joint.test_free_motion && config.max_joint_check_passes > 0 &&
+        config.joint_check.min_share > 0.0)
+        result.num_free_motion = kinematics::apply_free_motion(kin, poses.T_camera_body);
     result.model = std::move(kin.model);
     for (const Joint& j : result.model.joints)
         result.articulation_observed = result.articulation_observed || j.type != JointType::Rigid;

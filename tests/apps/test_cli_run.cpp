@@ -264,6 +264,31 @@ TEST(CliRun, LaptopLidIsRevoluteNearItsHinge) {
     expect_hinge_within(simulated("laptop"), "laptop lid", 6.0, 0.02);
 }
 
+// The laptop's base is pushed 15 cm and turned by 0.4 rad on the table (free in the truth):
+// close to a turn about one vertical line, which the circle models call a hinge. The
+// free-motion test (kinematics::JointFitConfig::test_free_motion) types it disconnected;
+// without it (--no-free-motion-test, the oracle that the test decides) it is revolute.
+TEST(CliRun, LaptopBasePushedAndTurnedIsFree) {
+    Scene& laptop = simulated("laptop");
+    const DefaultRun& run = default_run(laptop);
+    ASSERT_EQ(run.cli.exit_code, 0) << run.cli.err;
+    EXPECT_NE(run.cli.out.find("moved freely rather than on a hinge"), std::string::npos)
+        << run.cli.out;
+    const auto base_type = [](const nlohmann::json& j) {
+        for (const auto& joint : j["joints"])
+            if (joint["child"] == 1) return joint["estimated_type"].get<std::string>();
+        return std::string("none");
+    };
+    const nlohmann::json on = eval_default_run(laptop);
+    EXPECT_EQ(base_type(on), "disconnected") << on.dump();
+    const fs::path off = laptop.dir / "free_motion_off";
+    const auto r = run_cli({"run", laptop.seq.string(), "--out", off.string(), "--overlay-every",
+                            "0", "--no-free-motion-test"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.find("moved freely"), std::string::npos) << r.out;
+    EXPECT_EQ(base_type(eval_run(off, laptop.seq)), "revolute");
+}
+
 /// The direction in which the true body `b` travels from the first to the last frame.
 Eigen::Vector3d travel_direction(const KinematicModel& truth, int b) {
     const RigidTrajectory& T = truth.body(b)->trajectory;

@@ -401,6 +401,59 @@ TEST(JointFit, FreeMotionIsDisconnected) {
     EXPECT_NEAR(sum(r.probabilities), 1.0, 1e-12);
 }
 
+// A box pushed 15 cm and turned by 0.4 rad on the table (position and yaw linear in time, as
+// the simulator moves the laptop's base) is close to a turn about one vertical line: the circle
+// models call it a hinge with the free-motion test off (the oracle that the test decides
+// here). With it, free motion wins; the same box turned by 0.4 rad about a fixed line stays a
+// hinge. Kinect noise at 1 m; the child's poses come from its features, as for a log.
+TEST(JointFit, BodyPushedAndTurnedIsFreeNotAHinge) {
+    const Eigen::Vector3d up(0.0, -1.0, 0.0);  // camera y points down
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+        std::mt19937 rng(seed);
+        const Eigen::Vector3d o(-0.05, 0.1, 1.0);  // the box's own origin, on the table
+        auto features = test::patch({-0.15, 0.05, 0.95}, {0.2, 0, 0}, {0, 0, 0.12}, 16, rng);
+        const auto front = test::patch({-0.15, 0.05, 0.93}, {0.2, 0, 0}, {0, 0.05, 0}, 8, rng);
+        features.insert(features.end(), front.begin(), front.end());
+        const int frames = 45;
+        Motion pushed, hinged;
+        for (int t = 0; t < frames; ++t) {
+            const double s = static_cast<double>(t) / (frames - 1);
+            Pose T = test::rotation_about(up, o, 0.4 * s);
+            T.translation() += Eigen::Vector3d(0.15 * s, 0.0, -0.03 * s);
+            pushed.push_back(T);
+            hinged.push_back(
+                test::rotation_about(up, o + Eigen::Vector3d(0.0, 0.0, 0.38), 0.4 * s));
+        }
+        const auto push = test::kinect_measure(test::apply_motion(features, pushed), rng);
+        const auto hinge = test::kinect_measure(test::apply_motion(features, hinged), rng);
+
+        JointFitConfig off;
+        off.test_free_motion = false;
+        const JointFitResult circles = fit_joint(push, off);
+        ASSERT_EQ(circles.type, JointType::Revolute) << seed;
+        EXPECT_GT(circles.free_motion_probability, 0.5) << seed;  // computed, not applied
+
+        const JointFitResult r = fit_joint(push, JointFitConfig{});
+        ASSERT_TRUE(r.ok) << seed;
+        EXPECT_EQ(r.type, JointType::Disconnected) << seed;
+        EXPECT_GT(r.free_motion_probability, 0.99) << seed;
+        EXPECT_DOUBLE_EQ(r.confidence, r.probabilities[JointType::Disconnected]);
+        EXPECT_NEAR(sum(r.probabilities), 1.0, 1e-12);
+        for (double v : r.values) EXPECT_EQ(v, 0.0);
+        EXPECT_EQ(r.radius, 0.0);
+
+        const JointFitResult h = fit_joint(hinge, JointFitConfig{});
+        ASSERT_EQ(h.type, JointType::Revolute) << seed;
+        EXPECT_LT(h.free_motion_probability, 0.01) << seed;
+        EXPECT_LT(test::axis_angle_deg(h.axis, up), 2.0) << seed;
+    }
+    JointFitConfig bad;
+    bad.free_motion_min_sigma = 0.0;
+    std::string why;
+    EXPECT_FALSE(bad.is_valid(&why));
+    EXPECT_NE(why.find("free_motion_min_sigma"), std::string::npos);
+}
+
 TEST(JointFit, UnusableInputReportsWhy) {
     const JointFitResult empty = fit_joint({}, JointFitConfig{});
     EXPECT_FALSE(empty.ok);

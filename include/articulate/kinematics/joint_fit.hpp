@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,15 @@ struct JointFitConfig {
     /// turning. Fewer, a pose fit that failed in the last frames, hold the last value, as the
     /// gaps between poses do.
     int max_trailing_hold = 5;
+    /// A refined revolute joint to a static parent is tested against free motion (the hinge's
+    /// poses times a slow drift, JointFitResult::free_motion_probability) and typed
+    /// disconnected when free motion is the likelier: a body pushed and turned on the table
+    /// moves close to a turn about one line, within the configured noise (docs/kinematics.md).
+    bool test_free_motion = true;
+    /// [m] The free-motion test measures the noise from the residuals of free motion; this is
+    /// its floor. The simulated and Kinect residuals within 1.5 m are 1-1.5 mm; with a floor of
+    /// 1 mm a microwave door at twice the default sensor noise came out free (BENCHMARK.md).
+    double free_motion_min_sigma = 0.0015;
     uint64_t seed = 1;
 
     bool is_valid(std::string* why = nullptr) const;
@@ -64,6 +74,8 @@ struct JointFitResult {
     Eigen::Vector3d origin =
         Eigen::Vector3d::Zero();  ///< [m] revolute: axis point nearest the child's
                                   ///< centroid at its first frame; else that centroid
+                                  ///< (typed disconnected by apply_free_motion: axis and
+                                  ///< origin stay those of the hinge it rejected)
     double radius = 0.0;          ///< [m] revolute: distance from the axis to that centroid
     double travel = 0.0;  ///< [m] prismatic: max - min displacement; revolute: arc of the centroid
     double confidence = 0.0;  ///< probabilities[type]
@@ -80,6 +92,10 @@ struct JointFitResult {
     /// inlier threshold off the refined hinge (discounted by its robust loss).
     bool axis_refined = false;
     int num_off_hinge = 0;
+    /// Revolute to a static parent, once refined: the posterior probability that the child moved
+    /// freely rather than on the hinge (BIC of the two over the refinement's observations,
+    /// docs/kinematics.md). NaN when not tested. apply_free_motion folds it into the type.
+    double free_motion_probability = std::numeric_limits<double>::quiet_NaN();
     std::string message;
 };
 
@@ -88,6 +104,13 @@ struct JointFitResult {
 JointFitResult fit_joint(
     const std::vector<std::vector<Eigen::Vector3d>>& child_trajectories_in_parent,
     const JointFitConfig& config);
+
+/// Folds result.free_motion_probability p into the type: every probability times 1 - p,
+/// disconnected plus p; a revolute joint becomes disconnected when that is now the likelier
+/// (exactly when p > 1/2), its values zeros, its radius and travel 0. Call it once per fit
+/// (fit_joint does when JointFitConfig::test_free_motion is set). Returns whether the type
+/// changed; nothing happens when p is NaN.
+bool apply_free_motion(JointFitResult& result);
 
 /// The same, with the child's poses in the parent frame per frame (T_parent_child; invalid frames
 /// flagged). The poses give the revolute axis direction (from the relative rotations) and the

@@ -42,4 +42,11 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
                                      const std::vector<RigidTrajectory>& T_camera_body,
                                      const KinematicsConfig& config);
 
+/// The free-motion test (JointFitConfig::test_free_motion) applied afterwards to the joints of
+/// kin.model, for a caller that estimated with the test off: each joint whose fit has a
+/// free_motion_probability gets it folded in (kinematics::apply_free_motion), and its model
+/// joint is rebuilt from the fit. T_camera_body as given to estimate_kinematics. Returns the
+/// number of joints that became disconnected. Call it once per result.
+int apply_free_motion(KinematicsResult& kin, const std::vector<RigidTrajectory>& T_camera_body);
+
 }  // namespace articulate::kinematics

@@ -39,6 +39,12 @@ struct RigidFitResult {
     std::string message;
 };
 
+/// The rotation R maximising tr(R^T sigma) for a (weighted) cross-covariance sigma =
+/// sum w (d - d_mean)(s - s_mean)^T: the rotation of the least-squares rigid fit (Umeyama 1991,
+/// Eqs. 39-40; a rotation, never a reflection). By the closed-form eigen decomposition of
+/// sigma^T sigma, with Eigen's JacobiSVD where that is ill-posed.
+Eigen::Matrix3d best_rotation(const Eigen::Matrix3d& sigma);
+
 /// Fits dst ~= T_dst_src * src. Starts with the plain least-squares fit over all points and only
 /// samples when it explains less than accept_plain_share; the final pose is refit on the inliers
 /// (skipped when they are the points the pose was fitted to: the refit would return it unchanged).

@@ -48,6 +48,9 @@ struct Katz2013Config {
     /// a time.
     kinematics::JointSupportConfig joint_check;
     int max_joint_check_passes = 3;
+    // kinematics.joint.test_free_motion: the free-motion test runs once, after the joint
+    // check's last pass, and only when the check is on (features that slid along a door's edge,
+    // which the check leaves out, make a hinge look like free motion).
 
     bool is_valid(std::string* why = nullptr) const;
 };
@@ -82,6 +85,9 @@ struct PipelineResult {
     /// Passes of that check undone: the tree changed, or the new joints explained the
     /// remaining features no better.
     int num_joint_checks_undone = 0;
+    /// Revolute joints to the static body typed disconnected by the free-motion test
+    /// (kinematics::JointFitConfig::test_free_motion).
+    int num_free_motion = 0;
 };
 
 /// Runs the pipeline over the frames of `source` (from its current position). Throws
