@@ -352,7 +352,8 @@ constexpr double kFreeMotionLossScale = 3.0;
 /// A revolute joint's axis from every trajectory under the hinge constraint
 /// (detail::refine_revolute), started from the fitted axis and joint values: the poses' screw
 /// axis carries their errors (features that slid along a door's edge tilt every frame's fit
-/// the same way), which the refinement discounts. The type and its evidence stay as fitted.
+/// the same way), which the refinement discounts. The type and its evidence stay as fitted,
+/// but for the free-motion test at the end (a child of the static body only).
 void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& config,
             JointFitResult& result, bool static_parent = true) {
     if (!result.ok || result.type != JointType::Revolute || !config.refine || d.trajs.size() < 3 ||
