@@ -373,7 +373,7 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
     std::fill(angles.rbegin(), last, *last);
     const detail::RevoluteRefinement r = detail::refine_revolute(
         d.key, angles, {result.axis, result.origin}, config.noise_sigma,
-        config.inlier_threshold / config.noise_sigma, config.max_hinge_observations);
+        config.inlier_threshold / config.noise_sigma, config.max_hinge_observations, static_parent);
     if (!r.ok) return;
     set_geometry(result, r.axis.direction, r.axis.point, d, poses, config);
     result.axis_refined = true;

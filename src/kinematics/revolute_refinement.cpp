@@ -25,42 +25,89 @@ struct Obs {
 constexpr int kAlternations = 6;
 constexpr double kSettled = 1e-3;
 
+using Poses = std::vector<Pose, Eigen::aligned_allocator<Pose>>;
+
+/// The index of o's frame among `frames` poses: its slot, the anchor frame last.
+size_t frame_index(const Obs& o, size_t frames) {
+    return o.slot < 0 ? frames - 1 : static_cast<size_t>(o.slot);
+}
+
+/// y - T_f x_i of every observation, squared [m^2].
+std::vector<double> squared_residuals(const std::vector<Obs>& obs, const Poses& T,
+                                      const std::vector<Eigen::Vector3d>& x) {
+    std::vector<double> e2(obs.size());
+    for (size_t u = 0; u < obs.size(); ++u)
+        e2[u] = (obs[u].y - T[frame_index(obs[u], T.size())] * x[obs[u].traj]).squaredNorm();
+    return e2;
+}
+
+/// The Cauchy weights w of the residuals under the poses T (scaled by s2 = 1 / sigma^2, loss
+/// scale c2), and the robust cost; with `exact` false the reweighted squares sum w s instead,
+/// enough to see a reweighted least-squares alternation settle (each of its rounds lowers the
+/// robust cost) without a logarithm per observation.
+double cauchy_weights(const std::vector<Obs>& obs, const Poses& T,
+                      const std::vector<Eigen::Vector3d>& x, double s2, double c2, bool exact,
+                      std::vector<double>& w) {
+    w.resize(obs.size());
+    double cost = 0.0;
+    for (size_t u = 0; u < obs.size(); ++u) {
+        const double s =
+            s2 * (obs[u].y - T[frame_index(obs[u], T.size())] * x[obs[u].traj]).squaredNorm();
+        w[u] = 1.0 / (1.0 + s / c2);
+        cost += exact ? c2 * std::log1p(s / c2) : w[u] * s;
+    }
+    return cost;
+}
+
+/// Every trajectory's point: the weighted mean of its observations mapped back by the poses
+/// (obs[first[i] .. first[i + 1]) are trajectory i's).
+void points_from_poses(const std::vector<Obs>& obs, const std::vector<size_t>& first,
+                       const std::vector<double>& w, const Poses& T,
+                       std::vector<Eigen::Vector3d>& x) {
+    Poses T_inverse(T.size());
+    for (size_t f = 0; f < T.size(); ++f) T_inverse[f] = T[f].inverse();
+    for (size_t i = 0; i + 1 < first.size(); ++i) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        double ws = 0.0;
+        for (size_t u = first[i]; u < first[i + 1]; ++u) {
+            sum += w[u] * (T_inverse[frame_index(obs[u], T.size())] * obs[u].y);
+            ws += w[u];
+        }
+        if (ws > 0.0) x[i] = sum / ws;
+    }
+}
+
+/// The turn by theta about the line through p along the unit a.
+Pose turn_about(const Eigen::Vector3d& a, const Eigen::Vector3d& p, double theta) {
+    Pose H = Pose::Identity();
+    H.linear() = Eigen::AngleAxisd(theta, a).toRotationMatrix();
+    H.translation() = p - H.linear() * p;
+    return H;
+}
+
 /// The hinge's residuals after the same kind of alternation as drift_residuals, with
 /// the axis (a, p) held: every frame's angle in closed form (the weighted least-squares turn
 /// about the axis, atan2 of the summed sine and cosine terms), then the points' weighted means.
 /// The Levenberg-Marquardt steps of the refinement move an angle little when the Cauchy loss has
 /// all but discounted its frame (the angle it started from was far off); the free model's
 /// per-frame Kabsch fits would not be held back so, and the comparison would favour it for the
-/// optimizer's sake, not the data's. Returns the squared residual of every observation [m^2];
-/// theta and x are left at the solution.
-std::vector<double> hinge_residuals(const std::vector<Obs>& obs, size_t frames,
-                                    const Eigen::Vector3d& a, const Eigen::Vector3d& p,
-                                    std::vector<double>& theta, std::vector<Eigen::Vector3d>& x,
-                                    const std::vector<size_t>& first, double s2, double c2) {
-    const auto frame_of = [frames](const Obs& o) {
-        return o.slot < 0 ? frames - 1 : static_cast<size_t>(o.slot);
+/// optimizer's sake, not the data's. theta: the angle per frame (index as frame_index); x: the
+/// points at angle 0; both left at the solution, and H at its poses. Returns the squared
+/// residual of every observation [m^2].
+std::vector<double> hinge_residuals(const std::vector<Obs>& obs, const Eigen::Vector3d& a,
+                                    const Eigen::Vector3d& p, const std::vector<double>& theta0,
+                                    std::vector<Eigen::Vector3d>& x,
+                                    const std::vector<size_t>& first, double s2, double c2,
+                                    Poses& H) {
+    const size_t frames = theta0.size();
+    std::vector<double> theta = theta0;
+    H.resize(frames);
+    const auto poses = [&] {
+        for (size_t f = 0; f < frames; ++f) H[f] = turn_about(a, p, theta[f]);
     };
-    std::vector<Eigen::Matrix3d> R(frames);
-    const auto rotations = [&] {
-        for (size_t f = 0; f < frames; ++f)
-            R[f] = Eigen::AngleAxisd(theta[f], a).toRotationMatrix();
-    };
-    // The Cauchy weights, and the reweighted squares they give as the stopping measure (each
-    // round of reweighted least squares lowers the robust cost; its logarithms are not needed
-    // to see it settle).
-    std::vector<double> w(obs.size());
-    const auto cost_and_weights = [&] {
-        double cost = 0.0;
-        for (size_t u = 0; u < obs.size(); ++u) {
-            const size_t f = frame_of(obs[u]);
-            const double s = s2 * (obs[u].y - p - R[f] * (x[obs[u].traj] - p)).squaredNorm();
-            w[u] = 1.0 / (1.0 + s / c2);
-            cost += w[u] * s;
-        }
-        return cost;
-    };
-    rotations();
-    double cost = cost_and_weights();
+    poses();
+    std::vector<double> w;
+    double cost = cauchy_weights(obs, H, x, s2, c2, false, w);
     std::vector<double> sc(frames), ss(frames);
     for (int iteration = 0; iteration < kAlternations; ++iteration) {
         // R(theta) q = (a.q) a + cos(theta) q_perp + sin(theta) a x q_perp: the weighted sum of
@@ -68,7 +115,7 @@ std::vector<double> hinge_residuals(const std::vector<Obs>& obs, size_t frames,
         std::fill(sc.begin(), sc.end(), 0.0);
         std::fill(ss.begin(), ss.end(), 0.0);
         for (size_t u = 0; u < obs.size(); ++u) {
-            const size_t f = frame_of(obs[u]);
+            const size_t f = frame_index(obs[u], frames);
             const Eigen::Vector3d q = x[obs[u].traj] - p, v = obs[u].y - p;
             const Eigen::Vector3d q_perp = q - a.dot(q) * a;
             sc[f] += w[u] * v.dot(q_perp);
@@ -76,28 +123,15 @@ std::vector<double> hinge_residuals(const std::vector<Obs>& obs, size_t frames,
         }
         for (size_t f = 0; f < frames; ++f)
             if (sc[f] != 0.0 || ss[f] != 0.0) theta[f] = std::atan2(ss[f], sc[f]);
-        rotations();
-        for (size_t i = 0; i + 1 < first.size(); ++i) {
-            Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-            double ws = 0.0;
-            for (size_t u = first[i]; u < first[i + 1]; ++u) {
-                sum += w[u] * (R[frame_of(obs[u])].transpose() * (obs[u].y - p));
-                ws += w[u];
-            }
-            if (ws > 0.0) x[i] = p + sum / ws;
-        }
-        const double next = cost_and_weights();
+        poses();
+        points_from_poses(obs, first, w, H, x);
+        const double next = cauchy_weights(obs, H, x, s2, c2, false, w);
         const bool settled = !(std::abs(cost - next) > kSettled * cost);
         cost = next;
         if (settled) break;
     }
-    std::vector<double> e2(obs.size());
-    for (size_t u = 0; u < obs.size(); ++u)
-        e2[u] = (obs[u].y - p - R[frame_of(obs[u])] * (x[obs[u].traj] - p)).squaredNorm();
-    return e2;
+    return squared_residuals(obs, H, x);
 }
-
-using Poses = std::vector<Pose, Eigen::aligned_allocator<Pose>>;
 
 /// Degree of the drift polynomial of the free-motion alternative (drift_residuals): its 6 x 3
 /// parameters against the hinge's, a cubic's turn and bend cover a push that also turns.
@@ -143,36 +177,18 @@ std::vector<double> drift_residuals(const std::vector<Obs>& obs, const Poses& H,
     constexpr int nb = kDriftDegree + 1;
     using Basis = Eigen::Matrix<double, nb, 1>;
     const size_t frames = H.size();
-    const auto frame_of = [frames](const Obs& o) {
-        return o.slot < 0 ? frames - 1 : static_cast<size_t>(o.slot);
-    };
-    Poses T = H, T_inverse(H.size());  // the smoothed poses
+    Poses T = H;  // the smoothed poses
     const auto powers = [](double t) {
         Basis b;
         b(0) = 1.0;
         for (int k = 1; k < nb; ++k) b(k) = b(k - 1) * t;
         return b;
     };
-    std::vector<double> w(obs.size());
-    const auto cost_and_weights = [&] {
-        double cost = 0.0;
-        for (size_t u = 0; u < obs.size(); ++u) {
-            const double s = s2 * (obs[u].y - T[frame_of(obs[u])] * x[obs[u].traj]).squaredNorm();
-            cost += c2 * std::log1p(s / c2);
-            w[u] = 1.0 / (1.0 + s / c2);
-        }
-        return cost;
-    };
-    double cost = cost_and_weights();
+    std::vector<double> w;
+    double cost = cauchy_weights(obs, T, x, s2, c2, true, w);
     // The alternation's smoothing step is no exact minimisation: the best state visited is
     // kept, which the hinge itself (no drift, the start) bounds.
-    const auto squared_residuals = [&] {
-        std::vector<double> e2(obs.size());
-        for (size_t u = 0; u < obs.size(); ++u)
-            e2[u] = (obs[u].y - T[frame_of(obs[u])] * x[obs[u].traj]).squaredNorm();
-        return e2;
-    };
-    std::vector<double> best = squared_residuals();
+    std::vector<double> best = squared_residuals(obs, T, x);
     double best_cost = cost;
     std::vector<double> sw(frames);
     std::vector<Eigen::Vector3d> sx(frames), sy(frames);
@@ -185,7 +201,7 @@ std::vector<double> drift_residuals(const std::vector<Obs>& obs, const Poses& H,
         std::fill(sy.begin(), sy.end(), Eigen::Vector3d::Zero());
         std::fill(sigma.begin(), sigma.end(), Eigen::Matrix3d::Zero());
         for (size_t u = 0; u < obs.size(); ++u) {
-            const size_t f = frame_of(obs[u]);
+            const size_t f = frame_index(obs[u], frames);
             sw[f] += w[u];
             sx[f] += w[u] * x[obs[u].traj];
             sy[f] += w[u] * obs[u].y;
@@ -196,7 +212,7 @@ std::vector<double> drift_residuals(const std::vector<Obs>& obs, const Poses& H,
                 sy[f] /= sw[f];
             }
         for (size_t u = 0; u < obs.size(); ++u) {
-            const size_t f = frame_of(obs[u]);
+            const size_t f = frame_index(obs[u], frames);
             sigma[f].noalias() += w[u] * (obs[u].y - sy[f]) * (x[obs[u].traj] - sx[f]).transpose();
         }
         // Its departure from the hinge, and the polynomial through the departures.
@@ -215,24 +231,13 @@ std::vector<double> drift_residuals(const std::vector<Obs>& obs, const Poses& H,
         const Eigen::LDLT<Eigen::Matrix<double, nb, nb>> ldlt(A);
         const Eigen::Matrix<double, nb, 6> coef = ldlt.solve(b);
         if (ldlt.info() != Eigen::Success || !coef.allFinite()) break;
-        for (size_t f = 0; f < frames; ++f) {
+        for (size_t f = 0; f < frames; ++f)
             T[f] = H[f] * drift_pose(coef.transpose() * powers(time[f]));
-        }
-        // The points: the weighted mean of their observations mapped back by the poses.
-        for (size_t f = 0; f < frames; ++f) T_inverse[f] = T[f].inverse();
-        for (size_t i = 0; i + 1 < first.size(); ++i) {
-            Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-            double ws = 0.0;
-            for (size_t u = first[i]; u < first[i + 1]; ++u) {
-                sum += w[u] * (T_inverse[frame_of(obs[u])] * obs[u].y);
-                ws += w[u];
-            }
-            if (ws > 0.0) x[i] = sum / ws;
-        }
-        const double next = cost_and_weights();
+        points_from_poses(obs, first, w, T, x);
+        const double next = cauchy_weights(obs, T, x, s2, c2, true, w);
         if (next < best_cost) {
             best_cost = next;
-            best = squared_residuals();
+            best = squared_residuals(obs, T, x);
         }
         const bool settled = !(std::abs(cost - next) > kSettled * cost);
         cost = next;
@@ -255,7 +260,8 @@ std::vector<double> drift_residuals(const std::vector<Obs>& obs, const Poses& H,
 // about 35 us an iteration at 260 observations.
 RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectories,
                                    const std::vector<double>& angles, const AxisLine& initial,
-                                   double noise_sigma, double loss_scale, int max_observations) {
+                                   double noise_sigma, double loss_scale, int max_observations,
+                                   bool with_free_motion) {
     RevoluteRefinement out;
     out.axis = initial;
     const Eigen::Vector3d a0 = initial.direction.normalized();
@@ -501,20 +507,18 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
     for (const Obs& o : obs)
         out.num_discounted +=
             inv_sigma * (o.y - p - rotation_of(o) * (x[o.traj] - p)).norm() > loss_scale ? 1 : 0;
+    if (!with_free_motion) return out;
     // The free-motion alternative, from the hinge's solution.
     out.num_frames = K + 1;
     for (size_t i = 0; i < N; ++i) out.num_trajectories += first[i + 1] > first[i] ? 1 : 0;
     std::vector<double> theta(th);
     theta.push_back(anchor_angle);  // index K: the anchor frame, as in R
-    out.hinge_e2 = hinge_residuals(obs, R.size(), a, p, theta, x, first, s2, c2);
-    Poses H(R.size());
+    Poses H;
+    out.hinge_e2 = hinge_residuals(obs, a, p, theta, x, first, s2, c2, H);
     std::vector<double> time(R.size());
     const double f0 = used_frames.front(), f1 = used_frames.back();
     for (int f : used_frames) {
         const size_t k = static_cast<size_t>(f == anchor ? K : slot[static_cast<size_t>(f)]);
-        H[k] = Pose::Identity();
-        H[k].linear() = Eigen::AngleAxisd(theta[k], a).toRotationMatrix();
-        H[k].translation() = p - H[k].linear() * p;
         time[k] = f1 > f0 ? 2.0 * (f - f0) / (f1 - f0) - 1.0 : 0.0;
     }
     out.free_e2 = drift_residuals(obs, H, time, x, first, s2, c2);

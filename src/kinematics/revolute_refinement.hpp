@@ -37,10 +37,13 @@ struct RevoluteRefinement {
 /// trajectories: the child's points at keyframes; angles[f] the initial joint angle at frame f
 /// [rad] (about initial.direction, any common offset). noise_sigma [m] scales the
 /// residuals, loss_scale (in sigmas) is the Cauchy loss's scale. At most max_observations
-/// are used: the observations of evenly spaced frames.
+/// are used: the observations of evenly spaced frames. with_free_motion: also fit the
+/// free-motion alternative (hinge_e2, free_e2, num_frames, num_trajectories, drift_degree; left
+/// empty and 0 otherwise).
 RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectories,
                                    const std::vector<double>& angles, const AxisLine& initial,
-                                   double noise_sigma, double loss_scale, int max_observations);
+                                   double noise_sigma, double loss_scale, int max_observations,
+                                   bool with_free_motion);
 
 /// BIC(free motion) - BIC(hinge) over the refinement's observations (docs/kinematics.md),
 /// both scored by the Cauchy loss of scale loss_scale noise sigmas, the noise sigma measured
