@@ -77,6 +77,13 @@ void add_run(CLI::App& app, Action& action) {
                     "after the joints, leave out features their body's revolute or prismatic "
                     "joint explains (within 1 cm) in fewer than this share of frames, and "
                     "estimate again (default 0.9; 0: off)");
+    cmd->add_option("--max-joint-check-passes", opts->max_joint_check_passes,
+                    "most passes of that check, each kept only if the new joints explain the "
+                    "remaining features better and the tree is unchanged (default 3; 0: off)");
+    cmd->add_option("--min-piece-explained-share", opts->min_piece_explained_share,
+                    "merge a moving body into a larger one whose poses explain at least this "
+                    "share of its features: a piece the clustering split off a door turning "
+                    "edge-on (default 0.6; 0: off)");
     cmd->add_flag("--no-free-motion-test", opts->no_free_motion_test,
                   "keep a revolute joint to the static body even when free motion (the "
                   "hinge's poses with a slow drift) explains the child better: a body pushed "

@@ -30,6 +30,8 @@ struct RunOptions {
     std::optional<double> max_point_speed;  ///< [m/s]
     std::optional<double> min_feature_inlier_share;
     std::optional<double> min_joint_inlier_share;
+    std::optional<int> max_joint_check_passes;
+    std::optional<double> min_piece_explained_share;
     bool no_free_motion_test = false;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;

@@ -156,12 +156,18 @@ TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
 
 // The clustering splits the door (features that slid as it turned edge-on form a cluster of
 // their own, 3 bodies instead of 2); the door's poses explain most of the piece's features
-// (Katz2013Config::min_piece_explained_share) and it is merged back.
+// (Katz2013Config::min_piece_explained_share) and it is merged back; with the merge off
+// (--min-piece-explained-share 0, the oracle that this test can fail) the piece stays a body.
 TEST(CliRun, DoorIsOneBody) {
     Scene& door = simulated("door");
     const DefaultRun& r = default_run(door);
     ASSERT_EQ(r.cli.exit_code, 0) << r.cli.err;
     EXPECT_EQ(io::read_model_json(r.dir / "model.json").bodies.size(), 2u);
+    const fs::path off = door.dir / "pieces_off";
+    const auto c = run_cli({"run", door.seq.string(), "--out", off.string(), "--overlay-every", "0",
+                            "--min-piece-explained-share", "0"});
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    EXPECT_EQ(io::read_model_json(off / "model.json").bodies.size(), 3u) << c.out;
 }
 
 TEST(CliRun, DrawersArePrismaticAlongTheTrueAxis) {
@@ -237,24 +243,28 @@ TEST(CliRun, OccludedBoxLidSeenLateHingeWithinTarget) {
 // joined it. The poses leaned toward them and tilted the hinge by 9.0 deg (6.9 mm); the
 // check against the fitted joint leaves them out in two passes (five, then two), and the
 // hinge meets the target (measured 1.14 deg, 1.1 mm). The check off gives the tilt back,
-// the oracle that this test can fail.
+// the oracle that this test can fail, and so does the check with no pass
+// (--max-joint-check-passes 0).
 TEST(CliRun, MicrowaveDoorFeaturesOffTheHingeLeftOutHingeWithinTarget) {
     ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Microwave/7119/mobility.urdf");
     Scene& microwave = simulated("microwave", 5);
     expect_hinge_within(microwave, "microwave door (seed 5)", 2.0, 0.01, 1);
-    const fs::path off = microwave.dir / "check_off";
-    const auto r = run_cli({"run", microwave.seq.string(), "--out", off.string(),
-                            "--overlay-every", "0", "--min-joint-inlier-share", "0"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const nlohmann::json j = eval_run(off, microwave.seq);
-    int compared = 0;
-    for (const auto& joint : j["joints"]) {
-        if (joint["child"] != 1) continue;
-        ASSERT_EQ(joint["estimated_type"], "revolute") << j.dump();
-        EXPECT_GT(joint["axis_angle_error_deg"].get<double>(), 2.0) << "without the check";
-        ++compared;
+    for (const auto& [option, value] :
+         {std::pair{"--min-joint-inlier-share", "0"}, std::pair{"--max-joint-check-passes", "0"}}) {
+        const fs::path off = microwave.dir / ("check_off_" + std::string(option).substr(2));
+        const auto r = run_cli({"run", microwave.seq.string(), "--out", off.string(),
+                                "--overlay-every", "0", option, value});
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const nlohmann::json j = eval_run(off, microwave.seq);
+        int compared = 0;
+        for (const auto& joint : j["joints"]) {
+            if (joint["child"] != 1) continue;
+            ASSERT_EQ(joint["estimated_type"], "revolute") << j.dump();
+            EXPECT_GT(joint["axis_angle_error_deg"].get<double>(), 2.0) << option;
+            ++compared;
+        }
+        EXPECT_EQ(compared, 1) << option;
     }
-    EXPECT_EQ(compared, 1);
 }
 
 // The laptop: a dark, weakly textured lid of 16-20 features, most of them detected only once
@@ -456,7 +466,9 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
           std::tuple{"--max-point-speed", "-1", "max_point_speed"},
           std::tuple{"--epsilon-reference-depth", "-2", "epsilon_reference_depth"},
           std::tuple{"--min-feature-inlier-share", "1.5", "min_feature_inlier_share"},
-          std::tuple{"--min-joint-inlier-share", "-0.2", "joint_check: min_share"}}) {
+          std::tuple{"--min-joint-inlier-share", "-0.2", "joint_check: min_share"},
+          std::tuple{"--max-joint-check-passes", "-1", "max_joint_check_passes"},
+          std::tuple{"--min-piece-explained-share", "1.2", "min_piece_explained_share"}}) {
         r = run_cli(
             {"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), option, value});
         EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;
