@@ -386,7 +386,18 @@ Hypothesis prismatic_hypothesis(const Data& d, const JointFitConfig& config, con
         Eigen::Vector3d next = eig.eigenvectors().col(2).normalized();
         a = next.dot(a) < 0 ? Eigen::Vector3d(-next) : next;
     }
-    prismatic_residuals(d, a, thr, &e2, &travel, means, proj);
+    const int on_lines = prismatic_residuals(d, a, thr, &e2, &travel, means, proj);
+    h.axis = a;
+    h.point = d.centroid;
+    // An inlier lies on its line and on the common displacement: when the observations on their
+    // lines alone fall short of min_fitness, the hypothesis is out of the model selection
+    // whatever the displacement test says, and that test (the median polish below, a third of
+    // this function's time on a hinge) is skipped: the fitness is then the share on the lines,
+    // an upper bound, and the likelihood is left at -inf.
+    if (on_lines < config.min_fitness * d.num_obs) {
+        h.fitness = static_cast<double>(on_lines) / d.num_obs;
+        return h;
+    }
     // Katz 2013: the trajectories of a translating body have about equal length. Tracks start
     // and end at different frames (re-detection, occlusion, features leaving the view), so
     // the rule is applied frame by frame: every point moves by the same displacement along

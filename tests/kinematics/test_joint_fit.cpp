@@ -2,6 +2,8 @@
 // (stated bounds), without motion, with free motion, and on unusable input.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -58,6 +60,14 @@ TEST(JointFit, RevoluteSingleTrajectoryExact) {
         expect_values(r.values, angles, 1e-9);
         EXPECT_NEAR(sum(r.probabilities), 1.0, 1e-12);
         EXPECT_DOUBLE_EQ(r.confidence, r.probabilities[JointType::Revolute]);
+        // From 45 deg on, the arc bends off any line by more than the 3 mm inlier threshold
+        // (at 20 deg, 84 % of it lies within): the prismatic hypothesis falls short on its
+        // line, skips the displacement test and is out of the selection.
+        if (span < 45.0) continue;
+        const size_t prismatic = static_cast<size_t>(JointType::Prismatic);
+        EXPECT_LT(r.fitness[prismatic], exact_config().min_fitness) << span;
+        EXPECT_EQ(r.bic[prismatic], std::numeric_limits<double>::infinity()) << span;
+        EXPECT_EQ(r.probabilities[JointType::Prismatic], 0.0) << span;
     }
 }
 
@@ -115,6 +125,9 @@ TEST(JointFit, PrismaticExact) {
     EXPECT_GT(r.axis.dot(a), 0.0);  // the largest excursion is positive
     EXPECT_NEAR(r.travel, 0.3, 1e-9);
     expect_values(r.values, q, 1e-9);
+    // On their lines and on the common displacement: every observation is an inlier.
+    EXPECT_EQ(r.fitness[static_cast<size_t>(JointType::Prismatic)], 1.0);
+    EXPECT_TRUE(std::isfinite(r.bic[static_cast<size_t>(JointType::Prismatic)]));
 }
 
 TEST(JointFit, NoMotionIsRigid) {

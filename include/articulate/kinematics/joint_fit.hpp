@@ -81,7 +81,9 @@ struct JointFitResult {
     double confidence = 0.0;  ///< probabilities[type]
     JointTypeProbabilities probabilities;
     std::array<double, 4> bic{};      ///< per type as kJointTypes; lower is better
-    std::array<double, 4> fitness{};  ///< inlier share per type (disconnected: 1)
+    /// inlier share per type (disconnected: 1); of a prismatic hypothesis under min_fitness
+    /// already on its lines, that share (an upper bound: docs/kinematics.md)
+    std::array<double, 4> fitness{};
     /// Per frame: revolute angle [rad] / prismatic displacement [m] relative to the first frame;
     /// the axis sign makes the largest excursion positive. Zeros for rigid and disconnected.
     std::vector<double> values;
