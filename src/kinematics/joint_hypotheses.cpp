@@ -391,11 +391,13 @@ Hypothesis prismatic_hypothesis(const Data& d, const JointFitConfig& config, con
     h.point = d.centroid;
     // An inlier lies on its line and on the common displacement: when the observations on their
     // lines alone fall short of min_fitness, the hypothesis is out of the model selection
-    // whatever the displacement test says, and that test (the median polish below, a third of
-    // this function's time on a hinge) is skipped: the fitness is then the share on the lines,
-    // an upper bound, and the likelihood is left at -inf.
-    if (on_lines < config.min_fitness * d.num_obs) {
-        h.fitness = static_cast<double>(on_lines) / d.num_obs;
+    // whatever the displacement test says, and that test (the median polish below, two fifths
+    // of this function's instructions on a hinge) is skipped: the fitness is then the share on
+    // the lines, an upper bound, and the likelihood is left at -inf. The comparison is fit's
+    // own gate on that share (the rounded quotient does not decrease with its numerator).
+    const double on_lines_share = static_cast<double>(on_lines) / d.num_obs;
+    if (!(on_lines_share >= config.min_fitness)) {
+        h.fitness = on_lines_share;
         return h;
     }
     // Katz 2013: the trajectories of a translating body have about equal length. Tracks start
