@@ -115,22 +115,74 @@ Circle3 geometric_refine(const Points& points, const std::vector<size_t>& idx, c
 
 /// Angle covered by the points around the circle: 2 pi minus the largest angular gap.
 double arc_angle_of(const Points& points, const std::vector<size_t>& idx, const Circle3& c) {
-    if (idx.size() < 2) return 0.0;
-    Eigen::Vector3d u = c.normal.unitOrthogonal();
+    const Eigen::Vector3d u = c.normal.unitOrthogonal();
     const Eigen::Vector3d v = c.normal.cross(u);
-    std::vector<double> a;
-    a.reserve(idx.size());
+    std::vector<Eigen::Vector2d> in_plane;
+    in_plane.reserve(idx.size());
     for (size_t i : idx) {
         const Eigen::Vector3d d = points[i] - c.centre;
-        a.push_back(std::atan2(v.dot(d), u.dot(d)));
+        in_plane.emplace_back(u.dot(d), v.dot(d));
     }
-    std::sort(a.begin(), a.end());
-    double gap = a.front() + 2.0 * std::numbers::pi - a.back();
-    for (size_t k = 1; k < a.size(); ++k) gap = std::max(gap, a[k] - a[k - 1]);
-    return 2.0 * std::numbers::pi - gap;
+    return swept_angle(in_plane);
+}
+
+/// A stand-in for the direction angle of (x, y) != 0 in [0, 2 pi) that needs no atan2 (the
+/// "diamond angle"): in [0, 4), 0 along +x, 1 along +y, 2 along -x, 3 along -y, and strictly
+/// increasing with the angle in between (y / (|x| + |y|) per quadrant). Half a turn adds 2.
+double diamond_angle(double x, double y) {
+    if (y >= 0.0) return x >= 0.0 ? y / (x + y) : 1.0 - x / (y - x);
+    return x < 0.0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
 }
 
 }  // namespace
+
+// The directions are sorted by their diamond angles and the gaps between neighbours compared by
+// the diamond angles of the turns from one to the next (their dot and cross products): one
+// atan2, for the largest gap, instead of one per vector (the revolute hypothesis takes this
+// for every trajectory; atan2 was 5 % of the joint stage's instructions).
+double swept_angle(const std::vector<Eigen::Vector2d>& v) {
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    if (v.size() < 2) return 0.0;
+    struct Direction {
+        double key;
+        Eigen::Vector2d d;
+    };
+    std::vector<Direction> dirs;
+    dirs.reserve(v.size());
+    for (const Eigen::Vector2d& x : v) {
+        const Eigen::Vector2d d = x.x() == 0.0 && x.y() == 0.0 ? Eigen::Vector2d(1.0, 0.0) : x;
+        dirs.push_back({diamond_angle(d.x(), d.y()), d});
+    }
+    std::sort(dirs.begin(), dirs.end(),
+              [](const Direction& a, const Direction& b) { return a.key < b.key; });
+    if (dirs.front().key == dirs.back().key) return 0.0;  // one direction: the gap is the circle
+    // The turn from a to its successor b, as a diamond angle of (dot, cross). Keys less than 2
+    // apart mean a turn under half a circle (half a turn adds 2 to the key), more than 2 apart
+    // one over it; a cross product of the other sign is rounding, between directions a turn of
+    // nearly nothing or nearly the full circle apart (keys under 1 or over 3 apart) or nearly
+    // opposite ones (where the diamond angle of (dot, cross) is right either way).
+    const auto turn = [](const Direction& a, const Direction& b, double key_step) {
+        const double cross = a.d.x() * b.d.y() - a.d.y() * b.d.x();
+        if (key_step < 1.0 && cross < 0.0) return 0.0;
+        if (key_step > 3.0 && cross >= 0.0) return 4.0;
+        return diamond_angle(a.d.dot(b.d), cross);
+    };
+    size_t best = dirs.size() - 1;  // the gap from dirs[best] to its successor, wrapping around
+    double best_turn = turn(dirs.back(), dirs.front(), dirs.front().key + 4.0 - dirs.back().key);
+    for (size_t k = 0; k + 1 < dirs.size(); ++k) {
+        const double t = turn(dirs[k], dirs[k + 1], dirs[k + 1].key - dirs[k].key);
+        if (t > best_turn) {
+            best_turn = t;
+            best = k;
+        }
+    }
+    if (best_turn >= 4.0) return 0.0;  // a gap of the whole circle but for rounding
+    const Eigen::Vector2d& a = dirs[best].d;
+    const Eigen::Vector2d& b = dirs[(best + 1) % dirs.size()].d;
+    double gap = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+    if (gap < 0.0) gap += kTwoPi;
+    return kTwoPi - gap;
+}
 
 double Circle3::distance(const Eigen::Vector3d& x) const {
     return std::sqrt(squared_distance(*this, x));

@@ -594,7 +594,8 @@ Hypothesis revolute_hypothesis(const Data& d, const JointFitConfig& config, cons
     double log_lik = 0.0;  // a local: h's member would go through memory on every addition
     int inliers = 0;
     const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
-    std::vector<double> rho, hgt, in_ang, e2, scratch;
+    std::vector<double> rho, hgt, e2, scratch;
+    std::vector<Eigen::Vector2d> in_plane;  // the inliers about the axis, for their arc
     const auto median_of = [&scratch](const std::vector<double>& x) {
         scratch.assign(x.begin(), x.end());
         return median(scratch);
@@ -609,24 +610,17 @@ Hypothesis revolute_hypothesis(const Data& d, const JointFitConfig& config, cons
             hgt.push_back(a.dot(q));
         }
         const double r = median_of(rho), z = median_of(hgt);
-        in_ang.clear();
+        in_plane.clear();
         e2.resize(rho.size());
         for (size_t k = 0; k < rho.size(); ++k) {
             e2[k] = (rho[k] - r) * (rho[k] - r) + (hgt[k] - z) * (hgt[k] - z);
             if (e2[k] <= thr * thr) {
                 const Eigen::Vector3d q = t[k] - p;
-                in_ang.push_back(std::atan2(v.dot(q), u.dot(q)));
+                in_plane.emplace_back(u.dot(q), v.dot(q));
             }
         }
         // Angle swept by the inliers: 2 pi minus the largest gap between their angles.
-        double arc = 0.0;
-        if (in_ang.size() >= 2) {
-            std::sort(in_ang.begin(), in_ang.end());
-            double gap = in_ang.front() + 2.0 * std::numbers::pi - in_ang.back();
-            for (size_t k = 1; k < in_ang.size(); ++k)
-                gap = std::max(gap, in_ang[k] - in_ang[k - 1]);
-            arc = 2.0 * std::numbers::pi - gap;
-        }
+        const double arc = swept_angle(in_plane);
         const double latent = dens.latent(r * arc);  // per trajectory, not per observation
         for (double e : e2) {
             inliers += e <= thr * thr ? 1 : 0;

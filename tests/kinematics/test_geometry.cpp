@@ -1,6 +1,9 @@
 // Circle and line fits against exact geometry and an independent circumcircle formula.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <random>
 
 #include "articulate/kinematics/circle_fit.hpp"
@@ -35,6 +38,64 @@ TEST(CircleThrough, MatchesEquidistanceOracle) {
         EXPECT_NEAR(circle->normal.dot(circle->centre - a), 0.0, 1e-9);
     }
     EXPECT_FALSE(circle_through({0, 0, 0}, {1, 1, 1}, {2, 2, 2}));
+}
+
+/// The oracle: every direction's atan2, sorted, the largest difference of neighbours wrapping
+/// around (the revolute hypothesis's arc before swept_angle).
+double swept_angle_by_atan2(const std::vector<Eigen::Vector2d>& v) {
+    if (v.size() < 2) return 0.0;
+    std::vector<double> a;
+    for (const Eigen::Vector2d& x : v) a.push_back(std::atan2(x.y(), x.x()));
+    std::sort(a.begin(), a.end());
+    double gap = a.front() + 2.0 * std::numbers::pi - a.back();
+    for (size_t k = 1; k < a.size(); ++k) gap = std::max(gap, a[k] - a[k - 1]);
+    return 2.0 * std::numbers::pi - gap;
+}
+
+TEST(SweptAngle, MatchesSortedAtan2) {
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    int cases = 0;
+    for (int n : {2, 3, 5, 20, 200})
+        for (double spread : {1e-9, 1e-3, 0.3, 1.5, 3.0, 3.2, 5.0, 6.2, 2.0 * std::numbers::pi})
+            for (int rep = 0; rep < 20; ++rep) {
+                // Directions over an arc of `spread` from a random start, radii 1e-3 to 10,
+                // some repeated exactly, some nudged by rounding-sized noise.
+                const double start = 2.0 * std::numbers::pi * unit(rng);
+                std::vector<Eigen::Vector2d> v;
+                for (int k = 0; k < n; ++k) {
+                    const double t = start + spread * unit(rng);
+                    const double r = std::pow(10.0, 4.0 * unit(rng) - 3.0);
+                    v.emplace_back(r * std::cos(t), r * std::sin(t));
+                    if (k % 7 == 3) v.push_back(v.back());
+                    if (k % 11 == 5) v.emplace_back(v.back() * (1.0 + 1e-16 * noise(rng)));
+                }
+                EXPECT_NEAR(swept_angle(v), swept_angle_by_atan2(v), 1e-12)
+                    << "n " << n << " spread " << spread;
+                ++cases;
+            }
+    EXPECT_EQ(cases, 5 * 9 * 20);
+    // One direction at two lengths: the diamond angles may differ in the last bit, with a cross
+    // product of either sign or zero; the arc is nothing, not the whole circle.
+    for (int k = 0; k < 2000; ++k) {
+        const double t = 2.0 * std::numbers::pi * unit(rng);
+        const Eigen::Vector2d d(std::cos(t), std::sin(t));
+        const std::vector<Eigen::Vector2d> v{(0.1 + unit(rng)) * d, (0.1 + 5.0 * unit(rng)) * d};
+        EXPECT_LT(swept_angle(v), 1e-12) << t;
+        EXPECT_LT(swept_angle_by_atan2(v), 1e-12) << t;
+    }
+    // Exact cases: the axes, opposite pairs, a half circle, one direction, the zero vector.
+    using V = std::vector<Eigen::Vector2d>;
+    const double pi = std::numbers::pi;
+    EXPECT_NEAR(swept_angle(V{{1, 0}, {0, 1}, {-1, 0}, {0, -1}}), 1.5 * pi, 1e-15);
+    EXPECT_NEAR(swept_angle(V{{1, 0}, {-1, 0}}), pi, 1e-15);
+    EXPECT_NEAR(swept_angle(V{{0, -2}, {0, 3}}), pi, 1e-15);
+    EXPECT_NEAR(swept_angle(V{{1, 1}, {-1, 1}, {-1, -1}}), pi, 1e-15);
+    EXPECT_EQ(swept_angle(V{{2, 1}, {4, 2}, {1, 0.5}}), 0.0);
+    EXPECT_EQ(swept_angle(V{{1, 0}}), 0.0);
+    EXPECT_EQ(swept_angle(V{}), 0.0);
+    EXPECT_NEAR(swept_angle(V{{0, 0}, {0, 1}}), 0.5 * pi, 1e-15);  // zero: direction 0
 }
 
 TEST(CircleFit, ExactPartialArcsRecovered) {

@@ -42,6 +42,12 @@ struct CircleFitResult {
     std::string message;
 };
 
+/// [rad] The angle the directions of the plane vectors v sweep about the origin: 2 pi minus the
+/// largest angular gap between neighbours (0 for fewer than two vectors or one direction). The
+/// same as sorting atan2(y, x) and taking the largest difference of neighbours, wrapping
+/// around, up to rounding; a zero vector counts as direction 0, as atan2(0, 0).
+double swept_angle(const std::vector<Eigen::Vector2d>& v);
+
 /// Fits a circle to the finite points (NaN entries are ignored and never inliers).
 CircleFitResult fit_circle(const std::vector<Eigen::Vector3d>& points,
                            const CircleFitConfig& config);
