@@ -67,9 +67,10 @@ TEST(SweptAngle, MatchesSortedAtan2) {
                 for (int k = 0; k < n; ++k) {
                     const double t = start + spread * unit(rng);
                     const double r = std::pow(10.0, 4.0 * unit(rng) - 3.0);
-                    v.emplace_back(r * std::cos(t), r * std::sin(t));
-                    if (k % 7 == 3) v.push_back(v.back());
-                    if (k % 11 == 5) v.emplace_back(v.back() * (1.0 + 1e-16 * noise(rng)));
+                    const Eigen::Vector2d x(r * std::cos(t), r * std::sin(t));
+                    v.push_back(x);
+                    if (k % 7 == 3) v.push_back(x);
+                    if (k % 11 == 5) v.push_back(Eigen::Vector2d(x * (1.0 + 1e-16 * noise(rng))));
                 }
                 EXPECT_NEAR(swept_angle(v), swept_angle_by_atan2(v), 1e-12)
                     << "n " << n << " spread " << spread;
