@@ -51,8 +51,9 @@ Hypothesis rigid_hypothesis(const Data& d, const JointFitConfig& config, const D
     int inliers = 0;
     const double thr = config.inlier_threshold;
     const double near_limit = squared_limit(thr);  // |x| <= thr exactly when |x|^2 <= near_limit
-    for (const KeyTrajectory& key : d.key) {
-        const Traj& t = key.points;
+    std::vector<Eigen::Vector3d> centre(d.key.size());
+    for (size_t i = 0; i < d.key.size(); ++i) {
+        const Traj& t = d.key[i].points;
         // Median-like robust centre: the mean of the points near the plain mean, twice.
         Eigen::Vector3d c = mean_of(t);
         for (int round = 0; round < 2; ++round) {
@@ -60,15 +61,18 @@ Hypothesis rigid_hypothesis(const Data& d, const JointFitConfig& config, const D
             for (const Eigen::Vector3d& p : t) near.add(p, (p - c).squaredNorm() <= near_limit);
             if (near.n > 0) c = near.mean();
         }
-        for (const auto& p : t) {
-            const double e2 = (p - c).squaredNorm();
-            inliers += e2 <= thr * thr ? 1 : 0;
-            log_lik += dens.mix(dens.gauss(3, e2));
-        }
+        for (const auto& p : t) inliers += (p - c).squaredNorm() <= thr * thr ? 1 : 0;
+        centre[i] = c;
         h.num_params += 3.0;
     }
-    h.log_lik = log_lik;
     h.fitness = d.num_obs > 0 ? static_cast<double>(inliers) / d.num_obs : 0.0;
+    // Under min_fitness the hypothesis is out of the model selection: its likelihood (a
+    // logarithm and an exponential per observation) is left at -inf, as the prismatic one's.
+    if (!(h.fitness >= config.min_fitness)) return h;
+    for (size_t i = 0; i < d.key.size(); ++i)
+        for (const auto& p : d.key[i].points)
+            log_lik += dens.mix(dens.gauss(3, (p - centre[i]).squaredNorm()));
+    h.log_lik = log_lik;
     return h;
 }
 

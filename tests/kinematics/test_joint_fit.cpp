@@ -68,6 +68,11 @@ TEST(JointFit, RevoluteSingleTrajectoryExact) {
         EXPECT_LT(r.fitness[prismatic], exact_config().min_fitness) << span;
         EXPECT_EQ(r.bic[prismatic], std::numeric_limits<double>::infinity()) << span;
         EXPECT_EQ(r.probabilities[JointType::Prismatic], 0.0) << span;
+        // The point leaves its rest position: the rigid hypothesis is out too, its likelihood
+        // not computed.
+        const size_t rigid = static_cast<size_t>(JointType::Rigid);
+        EXPECT_LT(r.fitness[rigid], exact_config().min_fitness) << span;
+        EXPECT_EQ(r.bic[rigid], std::numeric_limits<double>::infinity()) << span;
     }
 }
 
@@ -139,6 +144,8 @@ TEST(JointFit, NoMotionIsRigid) {
     EXPECT_EQ(r.type, JointType::Rigid);
     EXPECT_GT(r.confidence, 0.99);
     for (double v : r.values) EXPECT_EQ(v, 0.0);
+    EXPECT_EQ(r.fitness[static_cast<size_t>(JointType::Rigid)], 1.0);
+    EXPECT_TRUE(std::isfinite(r.bic[static_cast<size_t>(JointType::Rigid)]));
     // With Kinect depth quantisation and jitter the body still does not move: rigid.
     for (int seed = 0; seed < 3; ++seed) {
         std::mt19937 noise(static_cast<unsigned>(seed));

@@ -80,7 +80,9 @@ struct JointFitResult {
     double travel = 0.0;  ///< [m] prismatic: max - min displacement; revolute: arc of the centroid
     double confidence = 0.0;  ///< probabilities[type]
     JointTypeProbabilities probabilities;
-    std::array<double, 4> bic{};      ///< per type as kJointTypes; lower is better
+    /// per type as kJointTypes; lower is better; infinite for a rigid or prismatic hypothesis
+    /// under min_fitness (its likelihood is not computed: docs/kinematics.md)
+    std::array<double, 4> bic{};
     /// inlier share per type (disconnected: 1); of a prismatic hypothesis under min_fitness
     /// already on its lines, that share (an upper bound: docs/kinematics.md)
     std::array<double, 4> fitness{};
