@@ -161,8 +161,11 @@ double swept_angle(const std::vector<Eigen::Vector2d>& v) {
     // one over it; a cross product of the other sign is rounding, between directions a turn of
     // nearly nothing or nearly the full circle apart (keys under 1 or over 3 apart) or nearly
     // opposite ones (where the diamond angle of (dot, cross) is right either way).
-    const auto turn = [](const Direction& a, const Direction& b, double key_step) {
-        const double cross = a.d.x() * b.d.y() - a.d.y() * b.d.x();
+    const auto cross_of = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        return a.x() * b.y() - a.y() * b.x();
+    };
+    const auto turn = [&cross_of](const Direction& a, const Direction& b, double key_step) {
+        const double cross = cross_of(a.d, b.d);
         if (key_step < 1.0 && cross < 0.0) return 0.0;
         if (key_step > 3.0 && cross >= 0.0) return 4.0;
         return diamond_angle(a.d.dot(b.d), cross);
@@ -179,7 +182,7 @@ double swept_angle(const std::vector<Eigen::Vector2d>& v) {
     if (best_turn >= 4.0) return 0.0;  // a gap of the whole circle but for rounding
     const Eigen::Vector2d& a = dirs[best].d;
     const Eigen::Vector2d& b = dirs[(best + 1) % dirs.size()].d;
-    double gap = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+    double gap = std::atan2(cross_of(a, b), a.dot(b));
     if (gap < 0.0) gap += kTwoPi;
     return kTwoPi - gap;
 }
