@@ -44,8 +44,9 @@ void add_run(CLI::App& app, Action& action) {
     auto* cmd = app.add_subcommand(
         "run", "Katz 2013 pipeline: find the rigid bodies and joints in an RGB-D sequence");
     cmd->add_option("sequence", opts->sequence, "sequence folder or TUM RGB-D folder")->required();
-    cmd->add_option("--out", opts->out, "output folder: model.json, model.urdf, "
-                                        "joint_states.csv, overlay/")
+    cmd->add_option("--out", opts->out,
+                    "output folder: model.json, model.urdf, "
+                    "joint_states.csv, overlay/, overlay.mp4")
         ->required();
     cmd->add_option("--tracker", opts->tracker, "klt (Lucas-Kanade) or sift (SIFT keyframes)")
         ->check(CLI::IsMember({"klt", "sift"}))
@@ -54,6 +55,9 @@ void add_run(CLI::App& app, Action& action) {
     cmd->add_option("--overlay-every", opts->overlay_every,
                     "write an overlay image every n-th frame (0: none)")
         ->capture_default_str();
+    cmd->add_flag("--overlay-video", opts->overlay_video,
+                  "also write every frame's overlay as one video, overlay.mp4, at the recording's "
+                  "frame rate");
     cmd->add_option("--max-frames", opts->max_frames, "use at most this many frames (0: all)");
     add_clustering_threshold(cmd, opts->epsilon_motion, opts->epsilon_reference_depth, "");
     cmd->add_option("--max-features", opts->max_features, "features tracked at once (default 400)");

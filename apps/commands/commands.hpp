@@ -20,6 +20,7 @@ struct RunOptions {
     std::string tracker = "klt";   ///< klt | sift
     bool timing = false;           ///< print the time of each stage on stderr
     int overlay_every = 5;         ///< overlay image every n-th frame; 0 = none
+    bool overlay_video = false;    ///< also every frame's overlay as overlay.mp4
     int max_frames = 0;            ///< 0 = all
     std::optional<double> epsilon_motion;  ///< [m] override of the clustering threshold
     std::optional<double> epsilon_reference_depth;  ///< [m] depth-scaled threshold (0: fixed)

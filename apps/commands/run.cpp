@@ -175,10 +175,25 @@ int run_run(const RunOptions& options) {
             overlay_seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
+        int video_frames = 0;
+        double fps = 0.0;
+        if (options.overlay_video) {
+            std::cerr << "overlay video...\n";
+            const auto t0 = std::chrono::steady_clock::now();
+            fps = report::frame_rate(result.timestamps);
+            video_frames =
+                report::write_overlay_video(*source, result.tracks, result.labels, result.model,
+                                            staging / "overlay.mp4", fps, report::OverlayConfig{});
+            overlay_seconds +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
         publish(staging, out);
         result.timings.push_back({"overlays", overlay_seconds});
         std::cerr << "wrote " << (out / "model.json").string() << ", model.urdf, joint_states.csv";
         if (overlays > 0) std::cerr << ", " << overlays << " overlay images";
+        if (video_frames > 0)
+            std::cerr << ", overlay.mp4 (" << video_frames << " frames at " << std::setprecision(3)
+                      << fps << " fps)";
         std::cerr << "\n";
     } catch (...) {
         std::error_code ec;

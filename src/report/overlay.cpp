@@ -1,12 +1,13 @@
 #include "articulate/report/overlay.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <stdexcept>
 
 #include "articulate/core/error.hpp"
 
@@ -58,7 +59,63 @@ void draw_joint(cv::Mat& img, const PinholeCamera& camera, const KinematicModel&
                 cv::LINE_AA);
 }
 
+/// Text with a black outline, legible on any background.
+void outlined_text(cv::Mat& img, const std::string& text, cv::Point at, const cv::Scalar& colour) {
+    cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+    cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
+}
+
+bool has_value(const Joint& j) {
+    return j.type == JointType::Revolute || j.type == JointType::Prismatic;
+}
+
+constexpr size_t kLegendJoints = 8;
+
+void draw_legend(cv::Mat& img, const KinematicModel& model, int frame) {
+    const std::vector<std::string> lines = legend_lines(model, frame);
+    // The colour of each line: white for the frame and the remainder, else the joint's child.
+    std::vector<cv::Scalar> colours{cv::Scalar(255, 255, 255)};
+    for (const Joint& j : model.joints)
+        if (has_value(j) && colours.size() <= kLegendJoints)
+            colours.push_back(body_colour(j.child));
+    while (colours.size() < lines.size()) colours.push_back(cv::Scalar(255, 255, 255));
+    constexpr int kLine = 18;  // [px] for the 0.5 scale of FONT_HERSHEY_SIMPLEX (13 px high)
+    int y = img.rows - 10 - kLine * (static_cast<int>(lines.size()) - 1);
+    for (size_t i = 0; i < lines.size(); ++i, y += kLine)
+        outlined_text(img, lines[i], cv::Point(10, y), colours[i]);
+}
+
 }  // namespace
+
+std::vector<std::string> legend_lines(const KinematicModel& model, int frame) {
+    std::vector<std::string> lines{"frame " + std::to_string(frame)};
+    size_t shown = 0, more = 0;
+    for (const Joint& j : model.joints) {
+        if (!has_value(j)) continue;
+        if (shown == kLegendJoints) {
+            ++more;
+            continue;
+        }
+        ++shown;
+        std::string line = std::to_string(j.parent) + "-" + std::to_string(j.child) + " " +
+                           std::string(to_string(j.type));
+        const double v = frame >= 0 && static_cast<size_t>(frame) < j.values.size()
+                             ? j.values[static_cast<size_t>(frame)]
+                             : std::nan("");
+        if (std::isfinite(v)) {
+            const bool revolute = j.type == JointType::Revolute;
+            char buf[32];
+            std::snprintf(buf, sizeof buf, " %.1f %s", revolute ? v * 180.0 / M_PI : v * 100.0,
+                          revolute ? "deg" : "cm");
+            line += buf;
+        } else {
+            line += ": no value";
+        }
+        lines.push_back(line);
+    }
+    if (more > 0) lines.push_back("+" + std::to_string(more) + " more joints");
+    return lines;
+}
 
 bool OverlayConfig::is_valid(std::string* why) const {
     if (feature_radius < 1 || !(axis_length > 0.0) || every < 1) {
@@ -93,6 +150,7 @@ cv::Mat draw_overlay(const cv::Mat& bgr, const PinholeCamera& camera, const Feat
         }
     }
     for (const Joint& j : model.joints) draw_joint(img, camera, model, j, frame, config.axis_length);
+    if (config.legend) draw_legend(img, model, frame);
     return img;
 }
 
@@ -118,6 +176,67 @@ int write_overlays(io::FrameSource& source, const FeatureTracks& tracks,
         ++written;
     }
     return written;
+}
+
+int write_overlay_video(io::FrameSource& source, const FeatureTracks& tracks,
+                        const std::vector<int>& labels, const KinematicModel& model,
+                        const std::filesystem::path& file, double fps,
+                        const OverlayConfig& config) {
+    std::string why;
+    if (!config.is_valid(&why)) throw std::invalid_argument("OverlayConfig: " + why);
+    if (!(fps > 0.0) || !std::isfinite(fps))
+        throw std::invalid_argument("write_overlay_video: fps must be positive");
+    source.rewind();
+    cv::VideoWriter writer;
+    cv::Size size;
+    int written = 0;
+    for (int t = 0; t < tracks.num_frames(); ++t) {
+        std::optional<RgbdFrame> frame = source.next();
+        if (!frame) break;
+        const cv::Mat img =
+            draw_overlay(frame->rgb, source.camera(), tracks, labels, model, t, config);
+        if (!writer.isOpened()) {
+            size = img.size();
+            // H.264 plays everywhere (browsers included); MPEG-4 Part 2 is the encoder every
+            // FFmpeg build has. OpenCV's videoio chooses the encoder; nothing here encodes.
+            for (const int fourcc : {cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
+                                     cv::VideoWriter::fourcc('m', 'p', '4', 'v')})
+                if (writer.open(file.string(), cv::CAP_FFMPEG, fourcc, fps, size) &&
+                    writer.isOpened())
+                    break;
+            if (!writer.isOpened())
+                throw InputError(file.string(),
+                                 "cannot write a video there (no H.264 or MPEG-4 encoder, or the "
+                                 "folder is not writable)");
+        }
+        if (img.size() != size)
+            throw InputError(file.string(),
+                             "frame " + std::to_string(t) + " is " + std::to_string(img.cols) +
+                                 "x" + std::to_string(img.rows) + ", the video " +
+                                 std::to_string(size.width) + "x" + std::to_string(size.height));
+        writer.write(img);
+        ++written;
+    }
+    writer.release();
+    std::error_code ec;
+    if (written == 0 || !std::filesystem::exists(file, ec) ||
+        std::filesystem::file_size(file, ec) == 0)
+        throw InputError(file.string(),
+                         written == 0 ? "no frames to write" : "the video was not written");
+    return written;
+}
+
+double frame_rate(const std::vector<double>& timestamps) {
+    std::vector<double> steps;
+    for (size_t t = 1; t < timestamps.size(); ++t) {
+        const double d = timestamps[t] - timestamps[t - 1];
+        if (d > 0.0 && std::isfinite(d)) steps.push_back(d);
+    }
+    if (steps.empty()) return 30.0;
+    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2),
+                     steps.end());
+    const double fps = 1.0 / steps[steps.size() / 2];
+    return fps >= 1.0 && fps <= 240.0 ? fps : 30.0;
 }
 
 }  // namespace articulate::report

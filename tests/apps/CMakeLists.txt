@@ -11,5 +11,5 @@ articulate_add_test(test_cli_push_points SOURCES test_cli_push_points.cpp
 add_dependencies(test_cli_push_points articulate)
 articulate_add_test(test_cli_simulate SOURCES test_cli_simulate.cpp DEPS articulate::io)
 add_dependencies(test_cli_simulate articulate)
-articulate_add_test(test_cli_run SOURCES test_cli_run.cpp DEPS articulate::io)
+articulate_add_test(test_cli_run SOURCES test_cli_run.cpp DEPS articulate::io opencv_imgcodecs)
 add_dependencies(test_cli_run articulate)

@@ -8,8 +8,9 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <regex>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
 #include <tuple>
 
 #include "articulate/io/frame_source.hpp"
@@ -122,6 +123,41 @@ TEST(CliRun, DoorIsOneRevoluteJointWithinBounds) {
     // scores it: DoorHingeWithinOneCentimetreAndItsAngleTracked.
     EXPECT_LT(position, 0.2);
     EXPECT_GE(m.bodies.size(), 2u);
+}
+
+// --overlay-video: every frame's overlay in overlay.mp4 at the recording's frame rate (the
+// simulator's 30 Hz), each frame the overlay image of that frame up to the coding loss.
+TEST(CliRun, OverlayVideoHoldsTheOverlayOfEveryFrame) {
+    Scene& door = simulated("door");
+    TempDir out;
+    const fs::path dir = out / "res";
+    const auto r = run_cli({"run", door.seq.string(), "--out", dir.string(), "--overlay-every",
+                            "40", "--overlay-video"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const int n = door.truth.num_frames();
+    EXPECT_NE(r.err.find("overlay.mp4 (" + std::to_string(n) + " frames at 30 fps)"),
+              std::string::npos)
+        << r.err;
+    const cv::Mat image = cv::imread((dir / "overlay" / "000040.png").string());
+    ASSERT_FALSE(image.empty());
+    auto video = io::open_video(dir / "overlay.mp4");
+    int frames = 0;
+    double loss = -1.0, other = -1.0;  // [grey levels] mean difference from the image
+    while (auto f = video->next()) {
+        ASSERT_EQ(f->rgb.size(), cv::Size(640, 480));
+        if (frames == 0 || frames == 40) {
+            cv::Mat diff;
+            cv::absdiff(f->rgb, image, diff);
+            (frames == 40 ? loss : other) = cv::mean(diff)[0];
+        }
+        ++frames;
+    }
+    EXPECT_EQ(frames, n);
+    // H.264's coding loss on the textured scene (4.3 grey levels measured), well under the
+    // difference between frames 0 and 40 (11.2): the oracle that this can fail.
+    EXPECT_GE(loss, 0.0);
+    EXPECT_LT(loss, 6.0);
+    EXPECT_GT(other, 2.0 * loss);
 }
 
 // The target for revolute axes on simulated scenes: the hinge within 1 cm, as `articulate eval`

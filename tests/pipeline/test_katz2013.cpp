@@ -1,39 +1,20 @@
 // The pipeline on small in-memory scenes rendered here with exact geometry: a textured
 // background plane and a textured board in front of it that slides (prismatic) or stays put.
-#include <cmath>
-#include <vector>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "articulate/core/error.hpp"
 #include "articulate/pipeline/katz2013.hpp"
 #include "common/test_camera.hpp"
+#include "common/vector_source.hpp"
 
 using namespace articulate;
+using test::VectorSource;
 
 namespace {
-
-class VectorSource : public io::FrameSource {
-public:
-    VectorSource(PinholeCamera camera, std::vector<RgbdFrame> frames, bool depth = true)
-        : camera_(camera), frames_(std::move(frames)), depth_(depth) {}
-    const PinholeCamera& camera() const override { return camera_; }
-    int num_frames() const override { return static_cast<int>(frames_.size()); }
-    bool has_depth() const override { return depth_; }
-    std::optional<RgbdFrame> next() override {
-        if (pos_ >= frames_.size()) return std::nullopt;
-        return frames_[pos_++];
-    }
-    void rewind() override { pos_ = 0; }
-    std::string kind() const override { return "test source"; }
-
-private:
-    PinholeCamera camera_;
-    std::vector<RgbdFrame> frames_;
-    bool depth_;
-    size_t pos_ = 0;
-};
 
 cv::Mat texture(int w, int h, unsigned seed) {
     cv::RNG rng(seed);
