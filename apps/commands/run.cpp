@@ -134,16 +134,18 @@ int run_run(const RunOptions& options) {
     if (!source->has_depth())
         throw InputError(options.sequence, "has no depth images; `run` (Katz 2013) needs RGB-D");
 
+    // Stages that go frame by frame print every tenth of the way; the others once at the start.
     int last_percent = -1;
     const auto progress = [&](const std::string& stage, int done, int total) {
-        if (stage != "tracking") {
+        if (stage != "tracking" && stage != "overlays" && stage != "overlay video") {
             if (done == 0) std::cerr << stage << "...\n";
             return;
         }
         const int percent = total > 0 ? 100 * done / total : -1;
         if (total > 0 && percent / 10 == last_percent / 10 && done != total) return;
-        last_percent = percent;
-        std::cerr << "tracking (" << options.tracker << "): frame " << done;
+        last_percent = done == total ? -1 : percent;
+        std::cerr << (stage == "tracking" ? "tracking (" + options.tracker + ")" : stage)
+                  << ": frame " << done;
         if (total > 0) std::cerr << "/" << total;
         std::cerr << "\n";
     };
@@ -166,24 +168,22 @@ int run_run(const RunOptions& options) {
         int overlays = 0;
         double overlay_seconds = 0.0;
         if (options.overlay_every > 0) {
-            std::cerr << "overlays...\n";
             const auto t0 = std::chrono::steady_clock::now();
             report::OverlayConfig oc;
             oc.every = options.overlay_every;
             overlays = report::write_overlays(*source, result.tracks, result.labels, result.model,
-                                              staging / "overlay", oc);
+                                              staging / "overlay", oc, progress);
             overlay_seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
         int video_frames = 0;
         double fps = 0.0;
         if (options.overlay_video) {
-            std::cerr << "overlay video...\n";
             const auto t0 = std::chrono::steady_clock::now();
             fps = report::frame_rate(result.timestamps);
-            video_frames =
-                report::write_overlay_video(*source, result.tracks, result.labels, result.model,
-                                            staging / "overlay.mp4", fps, report::OverlayConfig{});
+            video_frames = report::write_overlay_video(*source, result.tracks, result.labels,
+                                                       result.model, staging / "overlay.mp4", fps,
+                                                       report::OverlayConfig{}, progress);
             overlay_seconds +=
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }

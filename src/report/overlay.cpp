@@ -156,7 +156,8 @@ cv::Mat draw_overlay(const cv::Mat& bgr, const PinholeCamera& camera, const Feat
 
 int write_overlays(io::FrameSource& source, const FeatureTracks& tracks,
                    const std::vector<int>& labels, const KinematicModel& model,
-                   const std::filesystem::path& dir, const OverlayConfig& config) {
+                   const std::filesystem::path& dir, const OverlayConfig& config,
+                   const ProgressCallback& progress) {
     std::string why;
     if (!config.is_valid(&why)) throw std::invalid_argument("OverlayConfig: " + why);
     std::error_code ec;
@@ -167,6 +168,7 @@ int write_overlays(io::FrameSource& source, const FeatureTracks& tracks,
     for (int t = 0; t < tracks.num_frames(); ++t) {
         std::optional<RgbdFrame> frame = source.next();
         if (!frame) break;
+        if (progress) progress("overlays", t + 1, tracks.num_frames());
         if (t % config.every != 0) continue;
         char name[32];
         std::snprintf(name, sizeof(name), "%06d.png", t);
@@ -180,8 +182,8 @@ int write_overlays(io::FrameSource& source, const FeatureTracks& tracks,
 
 int write_overlay_video(io::FrameSource& source, const FeatureTracks& tracks,
                         const std::vector<int>& labels, const KinematicModel& model,
-                        const std::filesystem::path& file, double fps,
-                        const OverlayConfig& config) {
+                        const std::filesystem::path& file, double fps, const OverlayConfig& config,
+                        const ProgressCallback& progress) {
     std::string why;
     if (!config.is_valid(&why)) throw std::invalid_argument("OverlayConfig: " + why);
     if (!(fps > 0.0) || !std::isfinite(fps))
@@ -216,6 +218,7 @@ int write_overlay_video(io::FrameSource& source, const FeatureTracks& tracks,
                                  std::to_string(size.width) + "x" + std::to_string(size.height));
         writer.write(img);
         ++written;
+        if (progress) progress("overlay video", written, tracks.num_frames());
     }
     writer.release();
     std::error_code ec;

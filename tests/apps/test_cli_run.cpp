@@ -138,6 +138,11 @@ TEST(CliRun, OverlayVideoHoldsTheOverlayOfEveryFrame) {
     EXPECT_NE(r.err.find("overlay.mp4 (" + std::to_string(n) + " frames at 30 fps)"),
               std::string::npos)
         << r.err;
+    // Progress by tenths: the last frame of both overlay stages.
+    EXPECT_NE(r.err.find("overlays: frame " + std::to_string(n) + "/" + std::to_string(n)),
+              std::string::npos);
+    EXPECT_NE(r.err.find("overlay video: frame " + std::to_string(n) + "/" + std::to_string(n)),
+              std::string::npos);
     const cv::Mat image = cv::imread((dir / "overlay" / "000040.png").string());
     ASSERT_FALSE(image.empty());
     auto video = io::open_video(dir / "overlay.mp4");

@@ -170,7 +170,16 @@ TEST(Overlay, VideoHoldsEveryFramesOverlay) {
     config.legend = false;
     test::TempDir dir;
     const auto file = dir / "overlay.mp4";
-    ASSERT_EQ(report::write_overlay_video(source, tracks, {1}, model, file, 15.0, config), kFrames);
+    std::vector<int> heard;  // progress: frames written, after each
+    const auto progress = [&](const std::string& stage, int done, int total) {
+        EXPECT_EQ(stage, "overlay video");
+        EXPECT_EQ(total, kFrames);
+        heard.push_back(done);
+    };
+    ASSERT_EQ(report::write_overlay_video(source, tracks, {1}, model, file, 15.0, config, progress),
+              kFrames);
+    ASSERT_EQ(heard.size(), static_cast<size_t>(kFrames));
+    for (int t = 0; t < kFrames; ++t) EXPECT_EQ(heard[static_cast<size_t>(t)], t + 1);
 
     auto video = io::open_video(file);
     EXPECT_EQ(video->camera().width, kW);

@@ -3,14 +3,14 @@
 // projected into the image (revolute: the axis line; prismatic: an arrow along the direction)
 // and a legend with each joint's value at the frame; as images or as one video.
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "articulate/core/camera.hpp"
 #include "articulate/core/feature_tracks.hpp"
 #include "articulate/core/kinematic_model.hpp"
+#include "articulate/core/progress.hpp"
 #include "articulate/io/frame_source.hpp"
 
 namespace articulate::report {
@@ -42,18 +42,22 @@ cv::Mat draw_overlay(const cv::Mat& bgr, const PinholeCamera& camera, const Feat
                      const OverlayConfig& config);
 
 /// Rewinds `source` and writes dir/NNNNNN.png for every config.every-th frame; returns the
-/// number written. Throws InputError when dir cannot be written.
+/// number written. Throws InputError when dir cannot be written. `progress` hears ("overlays",
+/// frames read, frames in the tracks) after each frame.
 int write_overlays(io::FrameSource& source, const FeatureTracks& tracks,
                    const std::vector<int>& labels, const KinematicModel& model,
-                   const std::filesystem::path& dir, const OverlayConfig& config);
+                   const std::filesystem::path& dir, const OverlayConfig& config,
+                   const ProgressCallback& progress = {});
 
 /// Writes the overlay of every frame to `file` as one video at `fps` frames per second (MP4:
 /// H.264 where FFmpeg has an encoder for it, else MPEG-4 Part 2); returns the number of frames
 /// written. Throws InputError naming the file when no encoder opens it, when the frames change
-/// size or when nothing was written.
+/// size or when nothing was written. `progress` hears ("overlay video", frames written, frames
+/// in the tracks) after each frame.
 int write_overlay_video(io::FrameSource& source, const FeatureTracks& tracks,
                         const std::vector<int>& labels, const KinematicModel& model,
-                        const std::filesystem::path& file, double fps, const OverlayConfig& config);
+                        const std::filesystem::path& file, double fps, const OverlayConfig& config,
+                        const ProgressCallback& progress = {});
 
 /// [Hz] The frame rate of a recording from its timestamps [s]: the inverse of the median step
 /// between consecutive frames; 30 (the Kinect's rate) when no step is positive or the rate lies
