@@ -87,6 +87,7 @@ std::unique_ptr<FrameSource> open_frame_source(const fs::path& path) {
         if (fs::exists(path / "camera.json") || fs::exists(path / "rgb")) return open_sequence_folder(path);
         return open_tum_folder(path);
     }
+    if (path.extension() == ".bag" || is_rosbag_file(path)) return open_rosbag(path);
     return open_video(path);
 }
 

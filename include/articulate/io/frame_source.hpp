@@ -22,7 +22,7 @@ public:
     virtual std::optional<RgbdFrame> next() = 0;
     /// Restart from the first frame.
     virtual void rewind() = 0;
-    /// "sequence folder", "TUM RGB-D folder" or "video".
+    /// "sequence folder", "TUM RGB-D folder", "video" or "ROS bag".
     virtual std::string kind() const = 0;
 };
 
@@ -36,7 +36,22 @@ std::unique_ptr<FrameSource> open_tum_folder(const std::filesystem::path& dir);
 /// at the image centre unless `camera` is given.
 std::unique_ptr<FrameSource> open_video(const std::filesystem::path& file,
                                         const std::optional<PinholeCamera>& camera = std::nullopt);
-/// Detects the kind: a folder with camera.json, a TUM-style folder, or a video file.
+/// A ROS 1 bag (format 2.0, as `rosbag record` writes): one frame per message of the colour
+/// topic (sensor_msgs/Image in bgr8, rgb8, bgra8, rgba8 or mono8, or sensor_msgs/CompressedImage),
+/// the one with the most messages; depth from the depth topic (sensor_msgs/Image in 16UC1
+/// millimetres or 32FC1 metres, or 16-bit compressedDepth; a topic named "registered" or
+/// "aligned" first, then the most messages), which must be registered to the colour camera,
+/// the message received nearest each frame within 16 ms (else the frame has no depth: NaN);
+/// intrinsics from the colour topic's sibling camera_info (or any CameraInfo of the image's
+/// size, else fx = fy = 525 px at the centre); timestamps from the colour messages' headers.
+/// Throws InputError naming the file for a file that is not a bag, a bag without an index
+/// (a recording cut short), without a colour topic, or with a corrupt message (naming the topic
+/// and message as well). In a build without rosbag_storage it throws InputError saying so.
+std::unique_ptr<FrameSource> open_rosbag(const std::filesystem::path& file);
+/// Whether `file` starts as a ROS 1 bag of format 2.0 does ("#ROSBAG V2.0").
+bool is_rosbag_file(const std::filesystem::path& file);
+/// Detects the kind: a folder with camera.json, a TUM-style folder, a ROS bag (by its header or
+/// the extension .bag), or a video file.
 std::unique_ptr<FrameSource> open_frame_source(const std::filesystem::path& path);
 
 }  // namespace articulate::io

@@ -1,0 +1,487 @@
+// ROS 1 bags (format 2.0) through rosbag_storage: colour and depth images as RGB-D frames.
+//
+// rosbag_storage indexes the bag and reads the raw bytes of each message; the three message
+// types used here (sensor_msgs/Image, CompressedImage, CameraInfo) are decoded from those
+// bytes below, after their MD5 sums confirm the layout. The generated message headers
+// (libsensor-msgs-dev) do not compile as C++20 (they use std::allocator<void>::rebind, removed
+// in C++20), and the ROS wire format of these three types is a fixed, documented layout
+// (ROS serialization: little-endian integers, strings and arrays prefixed by a uint32 length).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <optional>
+#include <vector>
+
+#include "articulate/core/error.hpp"
+#include "articulate/io/frame_source.hpp"
+
+#ifdef ARTICULATE_HAVE_ROSBAG
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#endif
+
+namespace articulate::io {
+
+namespace fs = std::filesystem;
+
+bool is_rosbag_file(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    char magic[13] = {};
+    in.read(magic, sizeof magic);
+    return in.gcount() == sizeof magic && std::memcmp(magic, "#ROSBAG V2.0\n", sizeof magic) == 0;
+}
+
+#ifndef ARTICULATE_HAVE_ROSBAG
+
+std::unique_ptr<FrameSource> open_rosbag(const fs::path& file) {
+    if (!fs::exists(file)) throw InputError(file.string(), "file not found");
+    throw InputError(file.string(),
+                     "is a ROS bag, and this build of articulate reads none (rebuild with "
+                     "librosbag-storage-dev installed, as scripts/install-deps does)");
+}
+
+#else
+
+namespace {
+
+/// The index position in the bag's file header record (format 2.0: after the magic line, a
+/// record header of uint32-length-prefixed "name=value" fields, index_pos a uint64), or
+/// nullopt when the header cannot be read. rosbag_storage reports a bag cut short after its
+/// header was rewritten (index_pos past the end) only as a failed read; this tells the two apart.
+std::optional<std::uint64_t> index_position(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    in.seekg(13);
+    std::uint32_t header_len = 0;
+    if (!in.read(reinterpret_cast<char*>(&header_len), 4) || header_len > 4096) return std::nullopt;
+    std::string header(header_len, '\0');
+    if (!in.read(header.data(), header_len)) return std::nullopt;
+    for (size_t at = 0; at + 4 <= header.size();) {
+        std::uint32_t n = 0;
+        std::memcpy(&n, header.data() + at, 4);
+        at += 4;
+        if (n > header.size() - at) return std::nullopt;
+        const std::string field = header.substr(at, n);
+        at += n;
+        if (field.rfind("index_pos=", 0) == 0 && field.size() == 10 + 8) {
+            std::uint64_t pos = 0;
+            std::memcpy(&pos, field.data() + 10, 8);
+            return pos;
+        }
+    }
+    return std::nullopt;
+}
+
+constexpr const char* kImageType = "sensor_msgs/Image";
+constexpr const char* kImageMd5 = "060021388200f6f0f447d0fcd9c64743";
+constexpr const char* kCompressedType = "sensor_msgs/CompressedImage";
+constexpr const char* kCompressedMd5 = "8f7a12909da2c9d3332d540a0977563f";
+constexpr const char* kCameraInfoType = "sensor_msgs/CameraInfo";
+constexpr const char* kCameraInfoMd5 = "c9a58c1b0b154e0e6da7578cb991d214";
+
+/// [s] Depth is paired with the colour frame received nearest in time, if within this: under
+/// half the 33 ms between frames of a 30 Hz camera, so that no depth image serves two frames.
+constexpr double kMaxDepthOffset = 0.016;
+
+/// Reads the ROS wire format (little-endian) of one message; throws `fail` past its end.
+class Reader {
+public:
+    Reader(const std::vector<std::uint8_t>& bytes, std::string what)
+        : bytes_(bytes), what_(std::move(what)) {}
+    std::uint32_t u32() {
+        std::uint32_t v;
+        take(&v, 4);
+        return v;
+    }
+    std::uint8_t u8() {
+        std::uint8_t v;
+        take(&v, 1);
+        return v;
+    }
+    double f64() {
+        double v;
+        take(&v, 8);
+        return v;
+    }
+    std::string str() {
+        const std::uint32_t n = u32();
+        need(n);
+        std::string s(reinterpret_cast<const char*>(bytes_.data() + at_), n);
+        at_ += n;
+        return s;
+    }
+    /// A uint8[] field: its bytes stay in the message buffer.
+    std::pair<const std::uint8_t*, size_t> bytes() {
+        const std::uint32_t n = u32();
+        need(n);
+        const std::uint8_t* p = bytes_.data() + at_;
+        at_ += n;
+        return {p, n};
+    }
+    /// std_msgs/Header: seq, stamp, frame_id; returns the stamp [s].
+    double header() {
+        u32();
+        const std::uint32_t sec = u32(), nsec = u32();
+        str();
+        return sec + nsec * 1e-9;
+    }
+    void skip(size_t n) {
+        need(n);
+        at_ += n;
+    }
+
+private:
+    void need(size_t n) const {
+        if (bytes_.size() - at_ < n) throw std::out_of_range(what_ + " ends early");
+    }
+    void take(void* out, size_t n) {
+        need(n);
+        std::memcpy(out, bytes_.data() + at_, n);  // x86 and ARM are little-endian, as ROS
+        at_ += n;
+    }
+    const std::vector<std::uint8_t>& bytes_;
+    std::string what_;
+    size_t at_ = 0;
+};
+
+/// The decoded image of one message, CV_8UC3 BGR for colour or CV_32FC1 metres for depth.
+struct Decoded {
+    cv::Mat image;
+    double stamp = 0.0;  ///< [s] header stamp
+};
+
+/// What a topic carries, from its first message.
+enum class Role { None, Colour, Depth };
+
+struct Topic {
+    std::string name, datatype;
+    Role role = Role::None;
+    std::vector<rosbag::MessageInstance> messages;  // in time order
+};
+
+std::vector<std::uint8_t> raw_bytes(const rosbag::MessageInstance& m) {
+    std::vector<std::uint8_t> buf(m.size());
+    ros::serialization::OStream s(buf.data(), static_cast<std::uint32_t>(buf.size()));
+    m.write(s);
+    return buf;
+}
+
+bool colour_encoding(const std::string& e) {
+    return e == "bgr8" || e == "rgb8" || e == "bgra8" || e == "rgba8" || e == "mono8";
+}
+bool depth_encoding(const std::string& e) { return e == "16UC1" || e == "mono16" || e == "32FC1"; }
+
+/// The role of an image message: colour for 8-bit colour or grey, depth for 16-bit millimetres
+/// or float metres (REP 118); a compressed image is colour unless it is compressedDepth.
+Role role_of(const rosbag::MessageInstance& m, const std::string& where) {
+    const std::vector<std::uint8_t> buf = raw_bytes(m);
+    Reader r(buf, where);
+    r.header();
+    if (m.getDataType() == kImageType) {
+        r.u32();
+        r.u32();
+        const std::string enc = r.str();
+        return colour_encoding(enc) ? Role::Colour : depth_encoding(enc) ? Role::Depth : Role::None;
+    }
+    const std::string format = r.str();
+    if (format.find("compressedDepth") == std::string::npos) return Role::Colour;
+    return format.rfind("16UC1", 0) == 0 || format.rfind("mono16", 0) == 0 ? Role::Depth
+                                                                           : Role::None;
+}
+
+Decoded decode(const rosbag::MessageInstance& m, Role role, const std::string& where) {
+    const std::vector<std::uint8_t> buf = raw_bytes(m);
+    Reader r(buf, where);
+    Decoded d;
+    d.stamp = r.header();
+    if (m.getDataType() == kCompressedType) {
+        const std::string format = r.str();
+        auto [p, n] = r.bytes();
+        if (role == Role::Depth) {
+            // compressed_depth_image_transport: a 12-byte configuration header, then a PNG.
+            if (n < 12) throw InputError(where, "compressedDepth image without its header");
+            p += 12;
+            n -= 12;
+        }
+        const cv::Mat png(1, static_cast<int>(n), CV_8UC1, const_cast<std::uint8_t*>(p));
+        const cv::Mat img =
+            cv::imdecode(png, role == Role::Depth ? cv::IMREAD_UNCHANGED : cv::IMREAD_COLOR);
+        if (img.empty()) throw InputError(where, "cannot decode the " + format + " image");
+        if (role == Role::Colour) {
+            d.image = img;
+        } else {
+            if (img.type() != CV_16UC1) throw InputError(where, "compressed depth is not 16-bit");
+            img.convertTo(d.image, CV_32FC1, 0.001);
+        }
+        return d;
+    }
+    const std::uint32_t height = r.u32(), width = r.u32();
+    const std::string enc = r.str();
+    const bool big_endian = r.u8() != 0;
+    const std::uint32_t step = r.u32();
+    auto [p, n] = r.bytes();
+    const int bytes_per_pixel = enc == "bgra8" || enc == "rgba8" || enc == "32FC1" ? 4
+                                : enc == "bgr8" || enc == "rgb8"                   ? 3
+                                : enc == "mono8"                                   ? 1
+                                                                                   : 2;
+    if (width == 0 || height == 0 || width > 16384 || height > 16384)
+        throw InputError(where,
+                         "image size " + std::to_string(width) + "x" + std::to_string(height));
+    if (step < width * static_cast<std::uint32_t>(bytes_per_pixel) ||
+        n < static_cast<size_t>(step) * height)
+        throw InputError(where, std::to_string(width) + "x" + std::to_string(height) + " " + enc +
+                                    " with row step " + std::to_string(step) + " needs " +
+                                    std::to_string(static_cast<size_t>(step) * height) +
+                                    " bytes, has " + std::to_string(n));
+    if (big_endian && bytes_per_pixel > 1 && role == Role::Depth)
+        throw InputError(where, "big-endian depth is not supported");
+    const int type = enc == "32FC1"         ? CV_32FC1
+                     : bytes_per_pixel == 2 ? CV_16UC1
+                     : bytes_per_pixel == 1 ? CV_8UC1
+                     : bytes_per_pixel == 3 ? CV_8UC3
+                                            : CV_8UC4;
+    const cv::Mat view(static_cast<int>(height), static_cast<int>(width), type,
+                       const_cast<std::uint8_t*>(p), step);
+    if (role == Role::Colour) {
+        if (enc == "bgr8")
+            d.image = view.clone();
+        else if (enc == "rgb8")
+            cv::cvtColor(view, d.image, cv::COLOR_RGB2BGR);
+        else if (enc == "bgra8")
+            cv::cvtColor(view, d.image, cv::COLOR_BGRA2BGR);
+        else if (enc == "rgba8")
+            cv::cvtColor(view, d.image, cv::COLOR_RGBA2BGR);
+        else
+            cv::cvtColor(view, d.image, cv::COLOR_GRAY2BGR);
+    } else if (type == CV_32FC1) {
+        d.image = view.clone();  // metres; NaN or 0 = no measurement, as in RgbdFrame
+    } else {
+        view.convertTo(d.image, CV_32FC1, 0.001);  // millimetres (REP 118); 0 = none
+    }
+    return d;
+}
+
+/// fx, fy, cx, cy from a CameraInfo's K, for an image of width x height.
+std::optional<PinholeCamera> camera_of(const rosbag::MessageInstance& m, const std::string& where) {
+    const std::vector<std::uint8_t> buf = raw_bytes(m);
+    Reader r(buf, where);
+    r.header();
+    PinholeCamera c;
+    c.height = static_cast<int>(r.u32());
+    c.width = static_cast<int>(r.u32());
+    r.str();              // distortion model
+    r.skip(8 * r.u32());  // D
+    double K[9];
+    for (double& k : K) k = r.f64();
+    if (!(K[0] > 0.0 && K[4] > 0.0)) return std::nullopt;  // an uncalibrated camera: K = 0
+    c.fx = K[0];
+    c.fy = K[4];
+    c.cx = K[2];
+    c.cy = K[5];
+    return c;
+}
+
+std::string topic_list(const std::map<std::string, Topic>& topics) {
+    std::string s;
+    for (const auto& [name, t] : topics)
+        s += (s.empty() ? "" : ", ") + name + " (" + t.datatype + ")";
+    return s.empty() ? "none" : s;
+}
+
+class RosbagSource final : public FrameSource {
+public:
+    explicit RosbagSource(const fs::path& file) : file_(file) {
+        if (!fs::exists(file)) throw InputError(file.string(), "file not found");
+        if (fs::is_directory(file)) throw InputError(file.string(), "is a folder, expected a bag");
+        if (fs::file_size(file) == 0) throw InputError(file.string(), "empty file (0 bytes)");
+        if (!is_rosbag_file(file))
+            throw InputError(file.string(), "not a ROS bag (no '#ROSBAG V2.0' header)");
+        const std::string no_index =
+            "the bag has no index, as when a recording is cut short; `rosbag reindex` restores it";
+        try {
+            bag_.open(file.string(), rosbag::bagmode::Read);
+        } catch (const rosbag::BagUnindexedException&) {
+            throw InputError(file.string(), no_index);
+        } catch (const rosbag::BagException& e) {
+            const std::optional<std::uint64_t> pos = index_position(file);
+            if (pos && *pos >= fs::file_size(file))
+                throw InputError(file.string(), no_index + " (it was cut after " +
+                                                    std::to_string(fs::file_size(file)) +
+                                                    " bytes; the index begins at byte " +
+                                                    std::to_string(*pos) + ")");
+            throw InputError(file.string(), std::string("cannot read the bag: ") + e.what());
+        }
+        try {
+            scan();
+        } catch (const rosbag::BagException& e) {
+            throw InputError(file.string(), std::string("cannot read the bag: ") + e.what());
+        } catch (const std::out_of_range& e) {
+            throw InputError(file.string(), e.what());
+        }
+    }
+
+    const PinholeCamera& camera() const override { return camera_; }
+    int num_frames() const override { return static_cast<int>(colour_->messages.size()); }
+    bool has_depth() const override { return depth_ != nullptr; }
+    std::string kind() const override { return "ROS bag"; }
+    void rewind() override { next_ = 0; }
+
+    std::optional<RgbdFrame> next() override {
+        if (next_ >= colour_->messages.size()) return std::nullopt;
+        const size_t i = next_++;
+        RgbdFrame f;
+        f.index = static_cast<int>(i);
+        const rosbag::MessageInstance& m = colour_->messages[i];
+        const Decoded c = read(m, Role::Colour, *colour_, i);
+        if (c.image.cols != camera_.width || c.image.rows != camera_.height)
+            throw InputError(where(*colour_, i), "is " + std::to_string(c.image.cols) + "x" +
+                                                     std::to_string(c.image.rows) +
+                                                     ", the first frame " +
+                                                     std::to_string(camera_.width) + "x" +
+                                                     std::to_string(camera_.height));
+        f.rgb = c.image;
+        f.timestamp = c.stamp;
+        if (depth_) {
+            const std::optional<size_t> j = nearest_depth(m.getTime().toSec());
+            if (j) {
+                const Decoded d = read(depth_->messages[*j], Role::Depth, *depth_, *j);
+                if (d.image.size() != f.rgb.size())
+                    throw InputError(where(*depth_, *j),
+                                     "depth is " + std::to_string(d.image.cols) + "x" +
+                                         std::to_string(d.image.rows) + ", colour " +
+                                         std::to_string(f.rgb.cols) + "x" +
+                                         std::to_string(f.rgb.rows) +
+                                         " (depth must be registered to the colour camera)");
+                f.depth = d.image;
+            } else {
+                // No depth near this frame: a frame without measurements, not a missing one.
+                f.depth = cv::Mat(f.rgb.size(), CV_32FC1,
+                                  cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+            }
+        }
+        return f;
+    }
+
+private:
+    std::string where(const Topic& t, size_t i) const {
+        return file_.string() + ": topic " + t.name + ", message " + std::to_string(i);
+    }
+
+    Decoded read(const rosbag::MessageInstance& m, Role role, const Topic& t, size_t i) const {
+        try {
+            return decode(m, role, where(t, i));
+        } catch (const rosbag::BagException& e) {
+            throw InputError(where(t, i), std::string("cannot read: ") + e.what());
+        } catch (const std::out_of_range& e) {
+            throw InputError(where(t, i), e.what());
+        }
+    }
+
+    /// Sorts the bag's image and camera-info topics, picks the colour and depth topics (the
+    /// ones with the most messages; among depth topics a registered or aligned one first) and
+    /// the colour camera's intrinsics.
+    void scan() {
+        rosbag::View view(bag_);
+        for (const rosbag::MessageInstance& m : view) {
+            const std::string& type = m.getDataType();
+            const bool image = type == kImageType && m.getMD5Sum() == kImageMd5;
+            const bool compressed = type == kCompressedType && m.getMD5Sum() == kCompressedMd5;
+            const bool info = type == kCameraInfoType && m.getMD5Sum() == kCameraInfoMd5;
+            Topic& t = topics_[m.getTopic()];
+            t.name = m.getTopic();
+            t.datatype = type;
+            if (!image && !compressed && !info) continue;
+            if (t.messages.empty() && !info) t.role = role_of(m, where(t, 0));
+            t.messages.push_back(m);
+        }
+        const auto pick = [&](Role role) -> Topic* {
+            Topic* best = nullptr;
+            const auto registered = [](const Topic& t) {
+                return t.name.find("registered") != std::string::npos ||
+                       t.name.find("aligned") != std::string::npos;
+            };
+            for (auto& [name, t] : topics_) {
+                if (t.role != role || t.messages.empty()) continue;
+                if (!best || (role == Role::Depth && registered(t) != registered(*best)
+                                  ? registered(t)
+                                  : t.messages.size() > best->messages.size()))
+                    best = &t;
+            }
+            return best;
+        };
+        colour_ = pick(Role::Colour);
+        if (!colour_)
+            throw InputError(file_.string(),
+                             "no colour image topic (sensor_msgs/Image in bgr8, rgb8, bgra8, rgba8 "
+                             "or mono8, or sensor_msgs/CompressedImage); topics: " +
+                                 topic_list(topics_));
+        depth_ = pick(Role::Depth);
+        for (const auto& m : depth_ ? depth_->messages : std::vector<rosbag::MessageInstance>{})
+            depth_times_.push_back(m.getTime().toSec());
+
+        // The first frame sets the image size; the intrinsics come from the colour topic's
+        // camera_info (its sibling topic, as image_transport publishes them), else from any
+        // CameraInfo of that size, else the Kinect-class default of the other readers.
+        const Decoded first = read(colour_->messages.front(), Role::Colour, *colour_, 0);
+        const std::string info_name =
+            colour_->name.substr(0, colour_->name.rfind('/') + 1) + "camera_info";
+        std::optional<PinholeCamera> cam;
+        const auto try_info = [&](const Topic& t) {
+            if (cam || t.datatype != kCameraInfoType || t.messages.empty()) return;
+            cam = camera_of(t.messages.front(), where(t, 0));
+            if (cam && (cam->width != first.image.cols || cam->height != first.image.rows))
+                cam.reset();
+        };
+        if (topics_.count(info_name)) try_info(topics_.at(info_name));
+        for (const auto& [name, t] : topics_) try_info(t);
+        if (cam) {
+            camera_ = *cam;
+        } else {
+            camera_.width = first.image.cols;
+            camera_.height = first.image.rows;
+            camera_.fx = camera_.fy = 525.0 * first.image.cols / 640.0;
+            camera_.cx = (first.image.cols - 1) / 2.0;
+            camera_.cy = (first.image.rows - 1) / 2.0;
+        }
+        camera_.depth_scale = 0.001;  // millimetres, as 16UC1 depth (REP 118)
+    }
+
+    std::optional<size_t> nearest_depth(double t) const {
+        const auto it = std::lower_bound(depth_times_.begin(), depth_times_.end(), t);
+        std::optional<size_t> best;
+        double best_dt = kMaxDepthOffset;
+        for (auto c : {it, it == depth_times_.begin() ? it : std::prev(it)}) {
+            if (c == depth_times_.end()) continue;
+            const double dt = std::abs(*c - t);
+            if (dt <= best_dt) {
+                best_dt = dt;
+                best = static_cast<size_t>(c - depth_times_.begin());
+            }
+        }
+        return best;
+    }
+
+    fs::path file_;
+    rosbag::Bag bag_;
+    std::map<std::string, Topic> topics_;
+    Topic* colour_ = nullptr;
+    Topic* depth_ = nullptr;
+    std::vector<double> depth_times_;
+    PinholeCamera camera_;
+    size_t next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> open_rosbag(const fs::path& file) {
+    return std::make_unique<RosbagSource>(file);
+}
+
+#endif
+
+}  // namespace articulate::io

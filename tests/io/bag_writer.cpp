@@ -1,0 +1,56 @@
+#include "bag_writer.hpp"
+
+#include <rosbag/bag.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/Image.h>
+
+namespace articulate::test {
+
+void write_bag(const std::filesystem::path& file, const std::vector<BagMessage>& messages) {
+    rosbag::Bag bag;
+    bag.open(file.string(), rosbag::bagmode::Write);
+    for (const BagMessage& m : messages) {
+        const ros::Time t(m.time);
+        std_msgs::Header header;
+        header.stamp = t;
+        header.frame_id = "camera";
+        switch (m.kind) {
+            case BagMessage::Kind::Image: {
+                sensor_msgs::Image img;
+                img.header = header;
+                img.width = static_cast<std::uint32_t>(m.width);
+                img.height = static_cast<std::uint32_t>(m.height);
+                img.encoding = m.encoding;
+                img.step = m.step;
+                img.data = m.data;
+                bag.write(m.topic, t, img);
+                break;
+            }
+            case BagMessage::Kind::CompressedImage: {
+                sensor_msgs::CompressedImage img;
+                img.header = header;
+                img.format = m.encoding;
+                img.data = m.data;
+                bag.write(m.topic, t, img);
+                break;
+            }
+            case BagMessage::Kind::CameraInfo: {
+                sensor_msgs::CameraInfo info;
+                info.header = header;
+                info.width = static_cast<std::uint32_t>(m.width);
+                info.height = static_cast<std::uint32_t>(m.height);
+                info.distortion_model = "plumb_bob";
+                info.D = {0.0, 0.0, 0.0, 0.0, 0.0};
+                info.K = {m.fx, 0.0, m.cx, 0.0, m.fy, m.cy, 0.0, 0.0, 1.0};
+                info.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+                info.P = {m.fx, 0.0, m.cx, 0.0, 0.0, m.fy, m.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+                bag.write(m.topic, t, info);
+                break;
+            }
+        }
+    }
+    bag.close();
+}
+
+}  // namespace articulate::test

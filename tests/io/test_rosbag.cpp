@@ -1,0 +1,357 @@
+// The ROS bag reader (io::open_rosbag) against bags written by ROS's own message classes and
+// rosbag_storage (bag_writer.cpp), the real truncated bags of ../shared/data/rosbag, and
+// `articulate info` / `articulate run` on a bag made from a simulated sequence (the same model
+// as from the sequence folder).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "articulate/core/error.hpp"
+#include "articulate/io/frame_source.hpp"
+#include "bag_writer.hpp"
+#include "common/test_support.hpp"
+
+using namespace articulate;
+using test::BagMessage;
+using test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kW = 64, kH = 48;
+
+std::vector<std::uint8_t> bytes_of(const cv::Mat& m) {
+    std::vector<std::uint8_t> out;
+    for (int r = 0; r < m.rows; ++r)
+        out.insert(out.end(), m.ptr<std::uint8_t>(r),
+                   m.ptr<std::uint8_t>(r) + m.cols * m.elemSize());
+    return out;
+}
+
+BagMessage image(const std::string& topic, double time, const cv::Mat& m, const std::string& enc) {
+    BagMessage b;
+    b.topic = topic;
+    b.time = time;
+    b.width = m.cols;
+    b.height = m.rows;
+    b.encoding = enc;
+    b.step = static_cast<std::uint32_t>(m.cols * m.elemSize());
+    b.data = bytes_of(m);
+    return b;
+}
+
+BagMessage camera_info(const std::string& topic, double time, double fx, double fy, double cx,
+                       double cy) {
+    BagMessage b;
+    b.kind = BagMessage::Kind::CameraInfo;
+    b.topic = topic;
+    b.time = time;
+    b.width = kW;
+    b.height = kH;
+    b.fx = fx;
+    b.fy = fy;
+    b.cx = cx;
+    b.cy = cy;
+    return b;
+}
+
+cv::Mat random_colour(unsigned seed) {
+    cv::Mat m(kH, kW, CV_8UC3);
+    cv::RNG(seed).fill(m, cv::RNG::UNIFORM, 0, 256);
+    return m;
+}
+
+/// Millimetres 400-4000 with every seventh pixel 0 (no measurement).
+cv::Mat random_depth_mm(unsigned seed) {
+    cv::Mat m(kH, kW, CV_16UC1);
+    cv::RNG(seed).fill(m, cv::RNG::UNIFORM, 400, 4000);
+    for (int i = 0; i < m.rows * m.cols; i += 7) m.at<std::uint16_t>(i / m.cols, i % m.cols) = 0;
+    return m;
+}
+
+bool same(const cv::Mat& a, const cv::Mat& b) {
+    if (a.size() != b.size() || a.type() != b.type()) return false;
+    cv::Mat diff;
+    cv::compare(a, b, diff, cv::CMP_NE);
+    return cv::countNonZero(diff.reshape(1)) == 0;
+}
+
+template <class F>
+std::string input_error(F&& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+// Colour and registered depth with their camera_info: every pixel as written, depth in metres,
+// the intrinsics of the camera_info, the header stamps as timestamps.
+TEST(Rosbag, ColourDepthAndIntrinsicsAsWritten) {
+    TempDir dir;
+    std::vector<BagMessage> msgs;
+    std::vector<cv::Mat> colour, depth;
+    msgs.push_back(camera_info("/camera/rgb/camera_info", 100.0, 531.5, 529.0, 31.7, 23.2));
+    for (int t = 0; t < 5; ++t) {
+        colour.push_back(random_colour(10 + t));
+        depth.push_back(random_depth_mm(20 + t));
+        msgs.push_back(image("/camera/rgb/image_raw", 100.0 + t / 30.0, colour.back(), "bgr8"));
+        // Depth 5 ms after the colour: paired with it.
+        msgs.push_back(
+            image("/camera/depth_registered/image_raw", 100.005 + t / 30.0, depth.back(), "16UC1"));
+    }
+    test::write_bag(dir / "a.bag", msgs);
+
+    const auto src = io::open_frame_source(dir / "a.bag");
+    EXPECT_EQ(src->kind(), "ROS bag");
+    EXPECT_EQ(src->num_frames(), 5);
+    EXPECT_TRUE(src->has_depth());
+    EXPECT_EQ(src->camera().width, kW);
+    EXPECT_EQ(src->camera().height, kH);
+    EXPECT_DOUBLE_EQ(src->camera().fx, 531.5);
+    EXPECT_DOUBLE_EQ(src->camera().fy, 529.0);
+    EXPECT_DOUBLE_EQ(src->camera().cx, 31.7);
+    EXPECT_DOUBLE_EQ(src->camera().cy, 23.2);
+    for (int pass = 0; pass < 2; ++pass) {  // and again after rewind
+        for (int t = 0; t < 5; ++t) {
+            const auto f = src->next();
+            ASSERT_TRUE(f) << t;
+            EXPECT_EQ(f->index, t);
+            EXPECT_NEAR(f->timestamp, 100.0 + t / 30.0, 1e-6);
+            EXPECT_TRUE(same(f->rgb, colour[static_cast<size_t>(t)])) << t;
+            ASSERT_EQ(f->depth.type(), CV_32FC1);
+            for (int i = 0; i < kW * kH; i += 13) {
+                const int r = i / kW, c = i % kW;
+                const std::uint16_t mm = depth[static_cast<size_t>(t)].at<std::uint16_t>(r, c);
+                EXPECT_FLOAT_EQ(f->depth.at<float>(r, c), static_cast<float>(mm * 0.001))
+                    << t << " " << r << " " << c;
+            }
+        }
+        EXPECT_FALSE(src->next());
+        src->rewind();
+    }
+}
+
+// rgb8, rgba8 and mono8 colour become BGR, a padded row step is honoured, float depth keeps its
+// NaN (no measurement); without a camera_info the intrinsics are the Kinect-class default.
+TEST(Rosbag, EncodingsAndRowStep) {
+    TempDir dir;
+    const cv::Mat bgr = random_colour(3);
+    cv::Mat rgb, rgba, grey;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    cv::cvtColor(bgr, rgba, cv::COLOR_BGR2RGBA);
+    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    cv::Mat metres(kH, kW, CV_32FC1, cv::Scalar(1.25f));
+    metres.at<float>(5, 7) = std::numeric_limits<float>::quiet_NaN();
+    for (const auto& [enc, m] : std::vector<std::pair<std::string, cv::Mat>>{
+             {"rgb8", rgb}, {"rgba8", rgba}, {"mono8", grey}}) {
+        BagMessage c = image("/cam/image", 1.0, m, enc);
+        // Rows padded by 8 bytes, as some drivers align them.
+        const size_t row = static_cast<size_t>(kW) * m.elemSize();
+        std::vector<std::uint8_t> padded;
+        for (int r = 0; r < kH; ++r) {
+            padded.insert(padded.end(), c.data.begin() + static_cast<std::ptrdiff_t>(r * row),
+                          c.data.begin() + static_cast<std::ptrdiff_t>((r + 1) * row));
+            padded.insert(padded.end(), 8, 0xAB);
+        }
+        c.data = padded;
+        c.step = static_cast<std::uint32_t>(row + 8);
+        const fs::path file = dir / (enc + ".bag");
+        test::write_bag(file, {c, image("/cam/depth", 1.001, metres, "32FC1")});
+        const auto src = io::open_rosbag(file);
+        EXPECT_DOUBLE_EQ(src->camera().fx, 525.0 * kW / 640.0) << enc;
+        EXPECT_DOUBLE_EQ(src->camera().cx, (kW - 1) / 2.0) << enc;
+        const auto f = src->next();
+        ASSERT_TRUE(f) << enc;
+        cv::Mat want = bgr;
+        if (enc == "mono8") cv::cvtColor(grey, want, cv::COLOR_GRAY2BGR);
+        EXPECT_TRUE(same(f->rgb, want)) << enc;
+        EXPECT_FLOAT_EQ(f->depth.at<float>(0, 0), 1.25f);
+        EXPECT_TRUE(std::isnan(f->depth.at<float>(5, 7)));
+    }
+}
+
+// image_transport's compressed topics: PNG colour and 16-bit compressedDepth (a 12-byte
+// configuration header before the PNG).
+TEST(Rosbag, CompressedColourAndDepth) {
+    TempDir dir;
+    const cv::Mat bgr = random_colour(5);
+    const cv::Mat mm = random_depth_mm(6);
+    std::vector<std::uint8_t> png, depth_png;
+    cv::imencode(".png", bgr, png);
+    cv::imencode(".png", mm, depth_png);
+    BagMessage c;
+    c.kind = BagMessage::Kind::CompressedImage;
+    c.topic = "/camera/rgb/image_raw/compressed";
+    c.time = 2.0;
+    c.encoding = "bgr8; png compressed bgr8";
+    c.data = png;
+    BagMessage d = c;
+    d.topic = "/camera/depth_registered/image_raw/compressedDepth";
+    d.encoding = "16UC1; compressedDepth";
+    d.data.assign(12, 0);
+    d.data.insert(d.data.end(), depth_png.begin(), depth_png.end());
+    test::write_bag(dir / "c.bag", {c, d});
+    const auto src = io::open_rosbag(dir / "c.bag");
+    ASSERT_TRUE(src->has_depth());
+    const auto f = src->next();
+    ASSERT_TRUE(f);
+    EXPECT_TRUE(same(f->rgb, bgr));
+    EXPECT_FLOAT_EQ(f->depth.at<float>(1, 2),
+                    static_cast<float>(mm.at<std::uint16_t>(1, 2) * 0.001));
+}
+
+// Depth pairs with the colour frame nearest in time within 16 ms, else the frame has none (NaN);
+// a registered depth topic wins over an unregistered one with more messages; a bag without
+// depth is RGB-only.
+TEST(Rosbag, DepthPairingAndTopicChoice) {
+    TempDir dir;
+    std::vector<BagMessage> msgs;
+    for (int t = 0; t < 3; ++t) {
+        msgs.push_back(image("/camera/rgb/image_raw", 10.0 + t / 30.0, random_colour(t), "bgr8"));
+        if (t != 1)  // frame 1: the nearest depth is 25 ms away
+            msgs.push_back(image("/camera/depth_registered/image_raw", 10.0 + t / 30.0 + 0.008,
+                                 random_depth_mm(40 + t), "16UC1"));
+        for (int k = 0; k < 3; ++k)  // the unregistered depth: more messages, never chosen
+            msgs.push_back(image("/camera/depth/image_raw", 10.0 + t / 30.0 + 0.001 * k,
+                                 cv::Mat(kH, kW, CV_16UC1, cv::Scalar(9999)), "16UC1"));
+    }
+    test::write_bag(dir / "p.bag", msgs);
+    const auto src = io::open_rosbag(dir / "p.bag");
+    EXPECT_EQ(src->num_frames(), 3);
+    for (int t = 0; t < 3; ++t) {
+        const auto f = src->next();
+        ASSERT_TRUE(f);
+        if (t == 1) {
+            EXPECT_EQ(cv::countNonZero(f->depth == f->depth), 0) << "frame 1 has no depth";
+        } else {
+            const float want =
+                static_cast<float>(random_depth_mm(40 + t).at<std::uint16_t>(3, 4) * 0.001);
+            EXPECT_FLOAT_EQ(f->depth.at<float>(3, 4), want) << t;
+        }
+    }
+    test::write_bag(dir / "rgb.bag", {image("/cam/image", 1.0, random_colour(1), "bgr8")});
+    EXPECT_FALSE(io::open_rosbag(dir / "rgb.bag")->has_depth());
+}
+
+// Bad input: a clear message naming the file (and the topic and message where one is at
+// fault), never a crash.
+TEST(Rosbag, BadInputNamesTheProblem) {
+    TempDir dir;
+    const auto expect_error = [](const fs::path& file, const std::string& part, bool at_open) {
+        const std::string what = input_error([&] {
+            auto src = io::open_frame_source(file);
+            if (!at_open)
+                while (src->next()) {
+                }
+        });
+        EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+        EXPECT_NE(what.find(part), std::string::npos) << what;
+    };
+    test::write_text(dir / "text.bag", "not a bag\n");
+    expect_error(dir / "text.bag", "not a ROS bag", true);
+    test::write_text(dir / "empty.bag", "");
+    expect_error(dir / "empty.bag", "empty", true);
+    expect_error(dir / "missing.bag", "not found", true);
+
+    // A bag cut short: the index is written last, at close.
+    std::vector<BagMessage> msgs;
+    for (int t = 0; t < 4; ++t)
+        msgs.push_back(image("/cam/image", 1.0 + t / 30.0, random_colour(t), "bgr8"));
+    test::write_bag(dir / "full.bag", msgs);
+    {
+        std::ifstream in(dir / "full.bag", std::ios::binary);
+        std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::ofstream(dir / "cut.bag", std::ios::binary) << all.substr(0, all.size() / 2);
+    }
+    expect_error(dir / "cut.bag", "no index", true);
+
+    test::write_bag(dir / "info.bag", {camera_info("/cam/camera_info", 1.0, 500, 500, 32, 24)});
+    expect_error(dir / "info.bag", "no colour image topic", true);
+    expect_error(dir / "info.bag", "/cam/camera_info (sensor_msgs/CameraInfo)", true);
+
+    BagMessage shortened = image("/cam/image", 1.1, random_colour(2), "bgr8");
+    shortened.data.resize(shortened.data.size() / 2);
+    test::write_bag(dir / "short.bag",
+                    {image("/cam/image", 1.0, random_colour(1), "bgr8"), shortened});
+    expect_error(dir / "short.bag", "topic /cam/image, message 1", false);
+    expect_error(dir / "short.bag", "needs 9216 bytes, has 4608", false);
+
+    cv::Mat small(kH / 2, kW / 2, CV_8UC3, cv::Scalar(1, 2, 3));
+    test::write_bag(dir / "size.bag", {image("/cam/image", 1.0, random_colour(1), "bgr8"),
+                                       image("/cam/image", 1.1, small, "bgr8")});
+    expect_error(dir / "size.bag", "the first frame 64x48", false);
+
+    test::write_bag(
+        dir / "unreg.bag",
+        {image("/cam/image", 1.0, random_colour(1), "bgr8"),
+         image("/cam/depth", 1.0, cv::Mat(kH / 2, kW / 2, CV_16UC1, cv::Scalar(1000)), "16UC1")});
+    expect_error(dir / "unreg.bag", "registered to the colour camera", false);
+}
+
+// The real bags of the shared data are truncated (1-2 frames each): rosbag_storage cannot open
+// a bag without its index, and the reader says so.
+TEST(Rosbag, RealTruncatedBagsSayTheyHaveNoIndex) {
+    ARTICULATE_REQUIRE_DATA(bags, "rosbag");
+    int seen = 0;
+    for (const auto& e : fs::directory_iterator(bags)) {
+        if (e.path().extension() != ".bag") continue;
+        ++seen;
+        const auto r = test::run_cli({"info", e.path().string()});
+        EXPECT_EQ(r.exit_code, 2) << e.path();
+        EXPECT_NE(r.err.find(e.path().string() + ": the bag has no index"), std::string::npos)
+            << r.err;
+    }
+    EXPECT_EQ(seen, 2);
+}
+
+// A simulated sequence recorded as a bag (colour bgr8, depth 16UC1 mm, camera_info): `info`
+// reads every frame, and `run` finds the same model as from the sequence folder, value for value.
+TEST(Rosbag, RunOnABagGivesTheModelOfTheSequence) {
+    TempDir dir;
+    const fs::path seq = dir / "door";
+    ASSERT_EQ(
+        test::run_cli({"simulate", "door", "--out", seq.string(), "--seed", "1", "--frames", "30"})
+            .exit_code,
+        0);
+    const auto src = io::open_sequence_folder(seq);
+    std::vector<BagMessage> msgs;
+    const PinholeCamera& cam = src->camera();
+    while (auto f = src->next()) {
+        msgs.push_back(image("/camera/rgb/image_raw", 1000.0 + f->timestamp, f->rgb, "bgr8"));
+        cv::Mat mm;
+        f->depth.convertTo(mm, CV_16UC1, 1000.0);  // the simulator writes millimetres
+        msgs.push_back(
+            image("/camera/depth_registered/image_raw", 1000.0 + f->timestamp, mm, "16UC1"));
+        if (f->index == 0) {
+            BagMessage info =
+                camera_info("/camera/rgb/camera_info", 1000.0, cam.fx, cam.fy, cam.cx, cam.cy);
+            info.width = cam.width;
+            info.height = cam.height;
+            msgs.push_back(info);
+        }
+    }
+    test::write_bag(dir / "door.bag", msgs);
+
+    const auto info = test::run_cli({"info", (dir / "door.bag").string()});
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    EXPECT_NE(info.out.find("ROS bag"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("frames_read:         30"), std::string::npos) << info.out;
+
+    const auto a =
+        test::run_cli({"run", seq.string(), "--out", (dir / "a").string(), "--overlay-every", "0"});
+    const auto b = test::run_cli({"run", (dir / "door.bag").string(), "--out", (dir / "b").string(),
+                                  "--overlay-every", "0"});
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    EXPECT_EQ(test::read_text(dir / "a" / "model.json"), test::read_text(dir / "b" / "model.json"));
+    EXPECT_NE(a.out.find("revolute"), std::string::npos) << a.out;
+}
