@@ -225,6 +225,9 @@ Decoded decode(const rosbag::MessageInstance& m, Role role, const std::string& w
     const bool big_endian = r.u8() != 0;
     const std::uint32_t step = r.u32();
     auto [p, n] = r.bytes();
+    if (role == Role::Colour ? !colour_encoding(enc) : !depth_encoding(enc))
+        throw InputError(where, "encoding '" + enc + "', where the topic began with " +
+                                    (role == Role::Colour ? "colour" : "depth"));
     const int bytes_per_pixel = enc == "bgra8" || enc == "rgba8" || enc == "32FC1" ? 4
                                 : enc == "bgr8" || enc == "rgb8"                   ? 3
                                 : enc == "mono8"                                   ? 1

@@ -285,6 +285,11 @@ TEST(Rosbag, BadInputNamesTheProblem) {
     expect_error(dir / "short.bag", "topic /cam/image, message 1", false);
     expect_error(dir / "short.bag", "needs 9216 bytes, has 4608", false);
 
+    test::write_bag(dir / "enc.bag", {image("/cam/image", 1.0, random_colour(1), "bgr8"),
+                                      image("/cam/image", 1.1, random_depth_mm(2), "16UC1")});
+    expect_error(dir / "enc.bag", "message 1: encoding '16UC1', where the topic began with colour",
+                 false);
+
     cv::Mat small(kH / 2, kW / 2, CV_8UC3, cv::Scalar(1, 2, 3));
     test::write_bag(dir / "size.bag", {image("/cam/image", 1.0, random_colour(1), "bgr8"),
                                        image("/cam/image", 1.1, small, "bgr8")});
