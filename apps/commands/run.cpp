@@ -191,9 +191,11 @@ int run_run(const RunOptions& options) {
         result.timings.push_back({"overlays", overlay_seconds});
         std::cerr << "wrote " << (out / "model.json").string() << ", model.urdf, joint_states.csv";
         if (overlays > 0) std::cerr << ", " << overlays << " overlay images";
-        if (video_frames > 0)
-            std::cerr << ", overlay.mp4 (" << video_frames << " frames at " << std::setprecision(3)
-                      << fps << " fps)";
+        if (video_frames > 0) {
+            char rate[32];
+            std::snprintf(rate, sizeof rate, "%.3g", fps);  // leaves std::cerr's precision alone
+            std::cerr << ", overlay.mp4 (" << video_frames << " frames at " << rate << " fps)";
+        }
         std::cerr << "\n";
     } catch (...) {
         std::error_code ec;
