@@ -3,9 +3,10 @@
 // projected into the image (revolute: the axis line; prismatic: an arrow along the direction)
 // and a legend with each joint's value at the frame; as images or as one video.
 #include <filesystem>
-#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "articulate/core/camera.hpp"
 #include "articulate/core/feature_tracks.hpp"
