@@ -2,8 +2,6 @@
 // rosbag_storage (bag_writer.cpp), the real truncated bags of ../shared/data/rosbag, and
 // `articulate info` / `articulate run` on a bag made from a simulated sequence (the same model
 // as from the sequence folder).
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
