@@ -56,6 +56,7 @@ json frames_info(const fs::path& path, std::vector<std::string>& problems) {
               {"cx", cam.cx},
               {"cy", cam.cy},
               {"has_depth", source->has_depth()}};
+    for (const auto& [name, value] : source->details()) j[name] = value;
     if (source->has_depth()) j["depth_scale"] = cam.depth_scale;
     double zmin = std::numeric_limits<double>::infinity(), zmax = 0.0;
     size_t valid = 0, pixels = 0;

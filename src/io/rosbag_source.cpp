@@ -333,6 +333,12 @@ public:
     int num_frames() const override { return static_cast<int>(colour_->messages.size()); }
     bool has_depth() const override { return depth_ != nullptr; }
     std::string kind() const override { return "ROS bag"; }
+    std::vector<std::pair<std::string, std::string> > details() const override {
+        return {{"colour_topic", colour_->name + " (" + colour_->datatype + ")"},
+                {"depth_topic", depth_ ? depth_->name + " (" + depth_->datatype + ")" : "none"},
+                {"camera_info_topic",
+                 camera_info_.empty() ? "none (default intrinsics)" : camera_info_}};
+    }
     void rewind() override { next_ = 0; }
 
     std::optional<RgbdFrame> next() override {
@@ -440,6 +446,7 @@ private:
             cam = camera_of(t.messages.front(), where(t, 0));
             if (cam && (cam->width != first.image.cols || cam->height != first.image.rows))
                 cam.reset();
+            if (cam) camera_info_ = t.name;
         };
         if (topics_.count(info_name)) try_info(topics_.at(info_name));
         for (const auto& [name, t] : topics_) try_info(t);
@@ -476,6 +483,7 @@ private:
     Topic* colour_ = nullptr;
     Topic* depth_ = nullptr;
     std::vector<double> depth_times_;
+    std::string camera_info_;  ///< the topic the intrinsics come from; empty: the default
     PinholeCamera camera_;
     size_t next_ = 0;
 };

@@ -120,6 +120,11 @@ TEST(Rosbag, ColourDepthAndIntrinsicsAsWritten) {
     EXPECT_DOUBLE_EQ(src->camera().fy, 529.0);
     EXPECT_DOUBLE_EQ(src->camera().cx, 31.7);
     EXPECT_DOUBLE_EQ(src->camera().cy, 23.2);
+    using Details = std::vector<std::pair<std::string, std::string>>;
+    EXPECT_EQ(src->details(),
+              (Details{{"colour_topic", "/camera/rgb/image_raw (sensor_msgs/Image)"},
+                       {"depth_topic", "/camera/depth_registered/image_raw (sensor_msgs/Image)"},
+                       {"camera_info_topic", "/camera/rgb/camera_info"}}));
     for (int pass = 0; pass < 2; ++pass) {  // and again after rewind
         for (int t = 0; t < 5; ++t) {
             const auto f = src->next();
@@ -239,7 +244,10 @@ TEST(Rosbag, DepthPairingAndTopicChoice) {
         }
     }
     test::write_bag(dir / "rgb.bag", {image("/cam/image", 1.0, random_colour(1), "bgr8")});
-    EXPECT_FALSE(io::open_rosbag(dir / "rgb.bag")->has_depth());
+    const auto rgb_only = io::open_rosbag(dir / "rgb.bag");
+    EXPECT_FALSE(rgb_only->has_depth());
+    EXPECT_EQ(rgb_only->details().at(1).second, "none");
+    EXPECT_EQ(rgb_only->details().at(2).second, "none (default intrinsics)");
 }
 
 // Bad input: a clear message naming the file (and the topic and message where one is at
@@ -350,6 +358,9 @@ TEST(Rosbag, RunOnABagGivesTheModelOfTheSequence) {
     ASSERT_EQ(info.exit_code, 0) << info.err;
     EXPECT_NE(info.out.find("ROS bag"), std::string::npos) << info.out;
     EXPECT_NE(info.out.find("frames_read:         30"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("depth_topic:         /camera/depth_registered/image_raw"),
+              std::string::npos)
+        << info.out;
 
     const auto a =
         test::run_cli({"run", seq.string(), "--out", (dir / "a").string(), "--overlay-every", "0"});

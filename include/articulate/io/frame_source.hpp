@@ -5,6 +5,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "articulate/core/camera.hpp"
 #include "articulate/core/frame.hpp"
@@ -24,6 +26,9 @@ public:
     virtual void rewind() = 0;
     /// "sequence folder", "TUM RGB-D folder", "video" or "ROS bag".
     virtual std::string kind() const = 0;
+    /// What the reader chose, as (name, value) pairs for `articulate info`: for a bag the
+    /// colour, depth and camera_info topics. Empty for the other kinds.
+    virtual std::vector<std::pair<std::string, std::string>> details() const { return {}; }
 };
 
 /// A folder in the sequence format (camera.json, rgb/, depth/, frames.csv; see docs/formats.md).
