@@ -29,13 +29,26 @@ void add_clustering_threshold(CLI::App* cmd, std::optional<double>& epsilon,
                         "(default 2.4; 0: fixed)");
 }
 
+/// --colour-topic / --depth-topic: a ROS bag's topics instead of the ones the reader chooses.
+void add_bag_topics(CLI::App* cmd, articulate::io::BagTopics& topics) {
+    cmd->add_option("--colour-topic", topics.colour,
+                    "ROS bag: the colour image topic (default: the colour topic with the most "
+                    "messages)");
+    cmd->add_option("--depth-topic", topics.depth,
+                    "ROS bag: the depth image topic, registered to the colour camera (default: "
+                    "a registered or aligned depth topic, else the one with the most messages)");
+}
+
 void add_info(CLI::App& app, Action& action) {
     auto opts = std::make_shared<InfoOptions>();
     auto* cmd = app.add_subcommand(
-        "info", "Print what a sequence folder, TUM RGB-D folder, video or trajectory log holds");
-    cmd->add_option("input", opts->input, "sequence folder, TUM folder, video file or .log file")
+        "info",
+        "Print what a sequence folder, TUM RGB-D folder, video, ROS bag or trajectory log holds");
+    cmd->add_option("input", opts->input,
+                    "sequence folder, TUM folder, video file, ROS bag or .log file")
         ->required();
     cmd->add_option("--json", opts->json_out, "also write the summary as JSON to this file");
+    add_bag_topics(cmd, opts->topics);
     cmd->callback([&action, opts] { action = [opts] { return run_info(*opts); }; });
 }
 
@@ -43,7 +56,9 @@ void add_run(CLI::App& app, Action& action) {
     auto opts = std::make_shared<RunOptions>();
     auto* cmd = app.add_subcommand(
         "run", "Katz 2013 pipeline: find the rigid bodies and joints in an RGB-D sequence");
-    cmd->add_option("sequence", opts->sequence, "sequence folder or TUM RGB-D folder")->required();
+    cmd->add_option("sequence", opts->sequence, "sequence folder, TUM RGB-D folder or ROS bag")
+        ->required();
+    add_bag_topics(cmd, opts->topics);
     cmd->add_option("--out", opts->out,
                     "output folder: model.json, model.urdf, "
                     "joint_states.csv, overlay/, overlay.mp4")

@@ -6,17 +6,21 @@
 #include <string>
 #include <vector>
 
+#include "articulate/io/frame_source.hpp"
+
 namespace articulate::cli {
 
 struct InfoOptions {
     std::string input;  ///< sequence folder, TUM folder, video file or trajectory log
     std::string json_out;  ///< optional: also write the summary as JSON here
+    io::BagTopics topics;  ///< a bag's colour / depth topics instead of the chosen ones
 };
 int run_info(const InfoOptions& options);
 
 struct RunOptions {
     std::string sequence;          ///< sequence folder, TUM folder (RGB-D needed)
     std::string out;               ///< output folder
+    io::BagTopics topics;          ///< a bag's colour / depth topics instead of the chosen ones
     std::string tracker = "klt";   ///< klt | sift
     bool timing = false;           ///< print the time of each stage on stderr
     int overlay_every = 5;         ///< overlay image every n-th frame; 0 = none

@@ -44,8 +44,9 @@ json log_info(const fs::path& path) {
             {"start_m", {log.positions.front().x(), log.positions.front().y(), log.positions.front().z()}}};
 }
 
-json frames_info(const fs::path& path, std::vector<std::string>& problems) {
-    auto source = io::open_frame_source(path);
+json frames_info(const fs::path& path, const io::BagTopics& topics,
+                 std::vector<std::string>& problems) {
+    auto source = io::open_frame_source(path, topics);
     const PinholeCamera& cam = source->camera();
     json j = {{"kind", source->kind()},
               {"frames_listed", source->num_frames()},
@@ -146,7 +147,9 @@ int run_info(const InfoOptions& options) {
     const fs::path path(options.input);
     if (!fs::exists(path)) throw InputError(path.string(), "not found");
     std::vector<std::string> problems;
-    json j = (!fs::is_directory(path) && is_log_file(path)) ? log_info(path) : frames_info(path, problems);
+    json j = (!fs::is_directory(path) && is_log_file(path))
+                 ? log_info(path)
+                 : frames_info(path, options.topics, problems);
     j["input"] = path.string();
     j["problems"] = problems;
     print_text(j);

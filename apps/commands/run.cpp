@@ -130,7 +130,8 @@ int run_run(const RunOptions& options) {
     if (fs::exists(out) && !fs::is_directory(out))
         throw InputError(out.string(), "exists and is not a folder");
 
-    std::unique_ptr<io::FrameSource> source = io::open_frame_source(options.sequence);
+    std::unique_ptr<io::FrameSource> source =
+        io::open_frame_source(options.sequence, options.topics);
     if (!source->has_depth())
         throw InputError(options.sequence, "has no depth images; `run` (Katz 2013) needs RGB-D");
 

@@ -40,7 +40,7 @@ bool is_rosbag_file(const fs::path& file) {
 
 #ifndef ARTICULATE_HAVE_ROSBAG
 
-std::unique_ptr<FrameSource> open_rosbag(const fs::path& file) {
+std::unique_ptr<FrameSource> open_rosbag(const fs::path& file, const BagTopics&) {
     if (!fs::exists(file)) throw InputError(file.string(), "file not found");
     throw InputError(file.string(),
                      "is a ROS bag, and this build of articulate reads none (rebuild with "
@@ -299,7 +299,7 @@ std::string topic_list(const std::map<std::string, Topic>& topics) {
 
 class RosbagSource final : public FrameSource {
 public:
-    explicit RosbagSource(const fs::path& file) : file_(file) {
+    RosbagSource(const fs::path& file, const BagTopics& wanted) : file_(file), wanted_(wanted) {
         if (!fs::exists(file)) throw InputError(file.string(), "file not found");
         if (fs::is_directory(file)) throw InputError(file.string(), "is a folder, expected a bag");
         if (fs::file_size(file) == 0) throw InputError(file.string(), "empty file (0 bytes)");
@@ -424,13 +424,26 @@ private:
             }
             return best;
         };
-        colour_ = pick(Role::Colour);
+        // A topic named by the caller instead of the choice.
+        const auto named = [&](const std::string& name, Role role, const char* what) -> Topic* {
+            const auto it = topics_.find(name);
+            if (it == topics_.end())
+                throw InputError(file_.string(),
+                                 "has no topic " + name + "; topics: " + topic_list(topics_));
+            if (it->second.role != role || it->second.messages.empty())
+                throw InputError(file_.string(), "topic " + name + " (" + it->second.datatype +
+                                                     ") holds no " + what + " images");
+            return &it->second;
+        };
+        colour_ = wanted_.colour.empty() ? pick(Role::Colour)
+                                         : named(wanted_.colour, Role::Colour, "colour");
         if (!colour_)
             throw InputError(file_.string(),
                              "no colour image topic (sensor_msgs/Image in bgr8, rgb8, bgra8, rgba8 "
                              "or mono8, or sensor_msgs/CompressedImage); topics: " +
                                  topic_list(topics_));
-        depth_ = pick(Role::Depth);
+        depth_ =
+            wanted_.depth.empty() ? pick(Role::Depth) : named(wanted_.depth, Role::Depth, "depth");
         for (const auto& m : depth_ ? depth_->messages : std::vector<rosbag::MessageInstance>{})
             depth_times_.push_back(m.getTime().toSec());
 
@@ -478,6 +491,7 @@ private:
     }
 
     fs::path file_;
+    BagTopics wanted_;
     rosbag::Bag bag_;
     std::map<std::string, Topic> topics_;
     Topic* colour_ = nullptr;
@@ -490,8 +504,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<FrameSource> open_rosbag(const fs::path& file) {
-    return std::make_unique<RosbagSource>(file);
+std::unique_ptr<FrameSource> open_rosbag(const fs::path& file, const BagTopics& topics) {
+    return std::make_unique<RosbagSource>(file, topics);
 }
 
 #endif

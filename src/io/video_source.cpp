@@ -80,14 +80,18 @@ std::unique_ptr<FrameSource> open_video(const fs::path& file, const std::optiona
     return std::make_unique<VideoSource>(file, camera);
 }
 
-std::unique_ptr<FrameSource> open_frame_source(const fs::path& path) {
+std::unique_ptr<FrameSource> open_frame_source(const fs::path& path, const BagTopics& topics) {
     if (!fs::exists(path)) throw InputError(path.string(), "not found");
+    const bool bag =
+        !fs::is_directory(path) && (path.extension() == ".bag" || is_rosbag_file(path));
+    if (bag) return open_rosbag(path, topics);
+    if (!topics.empty())
+        throw InputError(path.string(), "is not a ROS bag: topics apply to bags only");
     if (fs::is_directory(path)) {
         if (fs::is_empty(path)) throw InputError(path.string(), "empty folder");
         if (fs::exists(path / "camera.json") || fs::exists(path / "rgb")) return open_sequence_folder(path);
         return open_tum_folder(path);
     }
-    if (path.extension() == ".bag" || is_rosbag_file(path)) return open_rosbag(path);
     return open_video(path);
 }
 

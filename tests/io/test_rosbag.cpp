@@ -243,6 +243,22 @@ TEST(Rosbag, DepthPairingAndTopicChoice) {
             EXPECT_FLOAT_EQ(f->depth.at<float>(3, 4), want) << t;
         }
     }
+    // Named topics instead of the choice: the unregistered depth, when asked for.
+    const auto asked = io::open_frame_source(dir / "p.bag", {"", "/camera/depth/image_raw"});
+    EXPECT_FLOAT_EQ(asked->next()->depth.at<float>(3, 4), 9.999f);
+    EXPECT_EQ(asked->details().at(1).second, "/camera/depth/image_raw (sensor_msgs/Image)");
+    const std::string missing = input_error([&] { io::open_rosbag(dir / "p.bag", {"/nope", ""}); });
+    EXPECT_NE(missing.find("has no topic /nope; topics: /camera/depth/image_raw"),
+              std::string::npos)
+        << missing;
+    const std::string wrong = input_error([&] {
+        io::open_rosbag(dir / "p.bag", {"", "/camera/rgb/image_raw"});
+    });
+    EXPECT_NE(wrong.find("holds no depth images"), std::string::npos) << wrong;
+    const auto r = test::run_cli({"info", dir.path().string(), "--colour-topic", "/a"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("topics apply to bags only"), std::string::npos) << r.err;
+
     test::write_bag(dir / "rgb.bag", {image("/cam/image", 1.0, random_colour(1), "bgr8")});
     const auto rgb_only = io::open_rosbag(dir / "rgb.bag");
     EXPECT_FALSE(rgb_only->has_depth());

@@ -52,11 +52,22 @@ std::unique_ptr<FrameSource> open_video(const std::filesystem::path& file,
 /// Throws InputError naming the file for a file that is not a bag, a bag without an index
 /// (a recording cut short), without a colour topic, or with a corrupt message (naming the topic
 /// and message as well). In a build without rosbag_storage it throws InputError saying so.
-std::unique_ptr<FrameSource> open_rosbag(const std::filesystem::path& file);
+/// Topics to take from a bag instead of the ones chosen as above (empty: choose). A named topic
+/// that the bag lacks, or that holds no colour (depth) images, is an InputError listing the
+/// bag's topics.
+struct BagTopics {
+    std::string colour;
+    std::string depth;
+    bool empty() const { return colour.empty() && depth.empty(); }
+};
+std::unique_ptr<FrameSource> open_rosbag(const std::filesystem::path& file,
+                                         const BagTopics& topics = {});
 /// Whether `file` starts as a ROS 1 bag of format 2.0 does ("#ROSBAG V2.0").
 bool is_rosbag_file(const std::filesystem::path& file);
 /// Detects the kind: a folder with camera.json, a TUM-style folder, a ROS bag (by its header or
-/// the extension .bag), or a video file.
-std::unique_ptr<FrameSource> open_frame_source(const std::filesystem::path& path);
+/// the extension .bag), or a video file. `topics` apply to a bag; given for another kind of
+/// input they are an InputError.
+std::unique_ptr<FrameSource> open_frame_source(const std::filesystem::path& path,
+                                               const BagTopics& topics = {});
 
 }  // namespace articulate::io
