@@ -86,4 +86,14 @@ cv::Mat depth_to_u16(const cv::Mat& depth_m, double depth_scale) {
     return out;
 }
 
+PinholeCamera kinect_class_camera(int width, int height) {
+    PinholeCamera c;
+    c.width = width;
+    c.height = height;
+    c.fx = c.fy = 525.0 * width / 640.0;
+    c.cx = (width - 1) / 2.0;
+    c.cy = (height - 1) / 2.0;
+    return c;
+}
+
 }  // namespace articulate::io::detail

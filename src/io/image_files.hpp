@@ -21,5 +21,9 @@ cv::Mat read_depth(const std::filesystem::path& file, double depth_scale, cv::Si
 /// Depth [m] to uint16 units of depth_scale; NaN, <= 0 and out of range become 0.
 cv::Mat depth_to_u16(const cv::Mat& depth_m, double depth_scale);
 std::string describe_mat_type(const cv::Mat& m);
+/// The camera assumed when a recording brings no calibration (a video, a bag without
+/// camera_info): Kinect/Xtion class, fx = fy = 525 px at 640 px width scaled with the width, the
+/// principal point at the image centre.
+PinholeCamera kinect_class_camera(int width, int height);
 
 }  // namespace articulate::io::detail

@@ -21,6 +21,7 @@
 
 #include "articulate/core/error.hpp"
 #include "articulate/io/frame_source.hpp"
+#include "image_files.hpp"
 
 #ifdef ARTICULATE_HAVE_ROSBAG
 #include <rosbag/bag.h>
@@ -463,15 +464,7 @@ private:
         };
         if (topics_.count(info_name)) try_info(topics_.at(info_name));
         for (const auto& [name, t] : topics_) try_info(t);
-        if (cam) {
-            camera_ = *cam;
-        } else {
-            camera_.width = first.image.cols;
-            camera_.height = first.image.rows;
-            camera_.fx = camera_.fy = 525.0 * first.image.cols / 640.0;
-            camera_.cx = (first.image.cols - 1) / 2.0;
-            camera_.cy = (first.image.rows - 1) / 2.0;
-        }
+        camera_ = cam ? *cam : detail::kinect_class_camera(first.image.cols, first.image.rows);
         camera_.depth_scale = 0.001;  // millimetres, as 16UC1 depth (REP 118)
     }
 

@@ -3,6 +3,7 @@
 
 #include "articulate/core/error.hpp"
 #include "articulate/io/frame_source.hpp"
+#include "image_files.hpp"
 
 namespace articulate::io {
 
@@ -29,13 +30,7 @@ public:
                                                     " but the camera is " + std::to_string(camera_.width) +
                                                     "x" + std::to_string(camera_.height));
         } else {
-            // No calibration comes with a video: assume a Kinect/Xtion-class camera (fx = fy = 525 px
-            // at 640x480, scaled with the width) and a centred principal point.
-            camera_.width = w;
-            camera_.height = h;
-            camera_.fx = camera_.fy = 525.0 * w / 640.0;
-            camera_.cx = (w - 1) / 2.0;
-            camera_.cy = (h - 1) / 2.0;
+            camera_ = detail::kinect_class_camera(w, h);  // no calibration comes with a video
         }
         if (w <= 0 || h <= 0) throw InputError(file.string(), "video reports no frame size");
     }

@@ -12,42 +12,35 @@ void write_bag(const std::filesystem::path& file, const std::vector<BagMessage>&
     bag.open(file.string(), rosbag::bagmode::Write);
     for (const BagMessage& m : messages) {
         const ros::Time t(m.time);
-        std_msgs::Header header;
-        header.stamp = t;
-        header.frame_id = "camera";
-        switch (m.kind) {
-            case BagMessage::Kind::Image: {
-                sensor_msgs::Image img;
-                img.header = header;
-                img.width = static_cast<std::uint32_t>(m.width);
-                img.height = static_cast<std::uint32_t>(m.height);
-                img.encoding = m.encoding;
-                img.step = m.step;
-                img.data = m.data;
-                bag.write(m.topic, t, img);
-                break;
-            }
-            case BagMessage::Kind::CompressedImage: {
-                sensor_msgs::CompressedImage img;
-                img.header = header;
-                img.format = m.encoding;
-                img.data = m.data;
-                bag.write(m.topic, t, img);
-                break;
-            }
-            case BagMessage::Kind::CameraInfo: {
-                sensor_msgs::CameraInfo info;
-                info.header = header;
-                info.width = static_cast<std::uint32_t>(m.width);
-                info.height = static_cast<std::uint32_t>(m.height);
-                info.distortion_model = "plumb_bob";
-                info.D = {0.0, 0.0, 0.0, 0.0, 0.0};
-                info.K = {m.fx, 0.0, m.cx, 0.0, m.fy, m.cy, 0.0, 0.0, 1.0};
-                info.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
-                info.P = {m.fx, 0.0, m.cx, 0.0, 0.0, m.fy, m.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
-                bag.write(m.topic, t, info);
-                break;
-            }
+        // Every message gets the same header and is written at its record time.
+        const auto write = [&](auto& msg) {
+            msg.header.stamp = t;
+            msg.header.frame_id = "camera";
+            bag.write(m.topic, t, msg);
+        };
+        if (m.kind == BagMessage::Kind::Image) {
+            sensor_msgs::Image img;
+            img.width = static_cast<std::uint32_t>(m.width);
+            img.height = static_cast<std::uint32_t>(m.height);
+            img.encoding = m.encoding;
+            img.step = m.step;
+            img.data = m.data;
+            write(img);
+        } else if (m.kind == BagMessage::Kind::CompressedImage) {
+            sensor_msgs::CompressedImage img;
+            img.format = m.encoding;
+            img.data = m.data;
+            write(img);
+        } else {
+            sensor_msgs::CameraInfo info;
+            info.width = static_cast<std::uint32_t>(m.width);
+            info.height = static_cast<std::uint32_t>(m.height);
+            info.distortion_model = "plumb_bob";
+            info.D = {0.0, 0.0, 0.0, 0.0, 0.0};
+            info.K = {m.fx, 0.0, m.cx, 0.0, m.fy, m.cy, 0.0, 0.0, 1.0};
+            info.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+            info.P = {m.fx, 0.0, m.cx, 0.0, 0.0, m.fy, m.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+            write(info);
         }
     }
     bag.close();
