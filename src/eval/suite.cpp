@@ -81,6 +81,7 @@ void add_partnet(std::vector<SuiteCase>& cases, const fs::path& data_dir, int fr
         c.simulate.urdf = urdf.string();
         c.simulate.seed = 1;
         c.simulate.frames = frames;
+        c.simulate.min_frames_per_joint = kPartNetFramesPerJoint;
         c.simulate.data_dir = data_dir.string();
         cases.push_back(c);
     }

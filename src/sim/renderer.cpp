@@ -166,6 +166,25 @@ cv::Mat procedural_texture(uint64_t seed, int size) {
     return tex;
 }
 
+double texture_detail(const cv::Mat& bgr, Eigen::Vector3f* mean_rgb) {
+    if (bgr.empty() || bgr.type() != CV_8UC3)
+        throw std::invalid_argument("texture_detail: expected a non-empty 8-bit BGR image");
+    if (mean_rgb) {
+        const cv::Scalar m = cv::mean(bgr);
+        *mean_rgb =
+            Eigen::Vector3f(static_cast<float>(m[2] / 255.0), static_cast<float>(m[1] / 255.0),
+                            static_cast<float>(m[0] / 255.0));
+    }
+    cv::Mat grey, small, blurred;
+    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    grey.convertTo(grey, CV_32F);
+    cv::resize(grey, small, cv::Size(64, 64), 0, 0, cv::INTER_AREA);
+    cv::GaussianBlur(small, blurred, cv::Size(0, 0), 2.0);
+    cv::Scalar mean, sd;
+    cv::meanStdDev(small - blurred, mean, sd);
+    return sd[0];
+}
+
 struct Renderer::Impl {
     PinholeCamera camera;
     RenderSettings settings;
@@ -308,12 +327,19 @@ int Renderer::add_mesh(const Mesh& mesh) {
                           reinterpret_cast<void*>(6 * sizeof(float)));
     for (GLuint a = 0; a < 3; ++a) glEnableVertexAttribArray(a);
     glBindVertexArray(0);
-    if (mesh.has_texture_image()) {
+    Eigen::Vector3f mean_rgb = Eigen::Vector3f::Ones();
+    const bool plain_image =
+        mesh.has_texture_image() && s.settings.procedural_texture &&
+        texture_detail(mesh.texture, &mean_rgb) < s.settings.min_texture_detail;
+    if (mesh.has_texture_image() && !plain_image) {
         g.mode = 1;
         g.texture = upload_texture(mesh.texture);
     } else if (s.settings.procedural_texture) {
+        // Untextured, or an image too plain to track (the data's README: "add texture where
+        // tracking needs it"): the pattern, in the image's tint.
         g.mode = 2;
         g.texture = s.pattern;
+        if (plain_image) g.colour = g.colour.cwiseProduct(mean_rgb);
     }
     s.meshes.push_back(g);
     return static_cast<int>(s.meshes.size()) - 1;

@@ -280,7 +280,8 @@ std::optional<std::string> builtin_scene_json(const std::string& name) {
     return std::nullopt;
 }
 
-Scene urdf_showcase_scene(const fs::path& urdf, double scale, int frames) {
+Scene urdf_showcase_scene(const fs::path& urdf, double scale, int frames,
+                          int min_frames_per_joint) {
     Scene s;
     s.name = urdf.parent_path().filename().string();
     SceneObject o;
@@ -291,6 +292,7 @@ Scene urdf_showcase_scene(const fs::path& urdf, double scale, int frames) {
     if (movable.empty())
         throw InputError(urdf.string(), "the model has no movable joint to animate");
     const int segments = static_cast<int>(movable.size()) + 1;
+    if (frames > 0) frames = std::max(frames, min_frames_per_joint * segments);
     const double seg = frames > 0 ? static_cast<double>(frames) / segments : 30.0;
     s.frames = frames > 0 ? frames : static_cast<int>(seg * segments);
     const auto rest = o.model.rest_positions();

@@ -172,12 +172,15 @@ Scene resolve_scene(const SimulateOptions& options) {
     if (!options.urdf.empty() && !options.scene.empty())
         throw InputError("", "give either a scene or --urdf, not both");
     if (options.frames < 0) throw InputError("", "--frames must be positive");
+    if (options.min_frames_per_joint < 0)
+        throw InputError("", "the frames per joint must not be negative");
     if (options.width < 0 || (options.width > 0 && options.width < 16))
         throw InputError("", "--width must be at least 16");
     if (!(options.depth_noise_scale >= 0.0)) throw InputError("", "--noise must be >= 0");
     Scene scene;
     if (!options.urdf.empty()) {
-        scene = urdf_showcase_scene(options.urdf, options.urdf_scale, options.frames);
+        scene = urdf_showcase_scene(options.urdf, options.urdf_scale, options.frames,
+                                    options.min_frames_per_joint);
     } else {
         if (options.scene.empty())
             throw InputError("", "no scene given (a built-in name, a scene file or --urdf)");

@@ -23,6 +23,9 @@ TEST(Suite, FullSuiteListsEveryBuiltInSceneAtEverySeedAndNoiseAndTheRealData) {
     EXPECT_EQ(cases[3].simulate.seed, 2u);
     EXPECT_EQ(cases[scenes * 9].kind, SuiteCase::Kind::Urdf);
     EXPECT_EQ(cases[scenes * 9].scene, "A/1");
+    EXPECT_EQ(cases[scenes * 9].simulate.frames, 12);
+    EXPECT_EQ(cases[scenes * 9].simulate.min_frames_per_joint, kPartNetFramesPerJoint);
+    EXPECT_EQ(cases.front().simulate.min_frames_per_joint, 0);  // built-in scenes as given
     EXPECT_EQ(cases.back().kind, SuiteCase::Kind::Logs);
     EXPECT_THROW(make_suite("nonsense", data.path()), InputError);
     // Without the data folder the PartNet case is still listed, so that it fails visibly.

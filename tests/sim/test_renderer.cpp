@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+
 #include <opencv2/imgproc.hpp>
 
 #include "articulate/sim/renderer.hpp"
@@ -113,6 +115,83 @@ TEST(Renderer, ProceduralTextureGivesTrackableCorners) {
     };
     EXPECT_GE(corners(true), 60u);
     EXPECT_LE(corners(false), 4u);
+}
+
+/// A 1 m square plate facing the camera at 1 m whose front carries `image` through its uvs.
+cv::Mat render_image_plate(const cv::Mat& image, const RenderSettings& s) {
+    Renderer r(small_camera(), s);
+    Mesh plate = make_cuboid({1.0, 1.0, 0.02});
+    for (const auto& p : plate.positions) plate.uvs.emplace_back(p.x() + 0.5f, p.y() + 0.5f);
+    plate.colour = Eigen::Vector3f::Ones();
+    plate.texture = image;
+    const int mesh = r.add_mesh(plate);
+    return r.render({{mesh, at({0, 0, 1.01}), 1}}).rgb;
+}
+
+size_t corners_in(const cv::Mat& rgb) {
+    cv::Mat grey;
+    cv::cvtColor(rgb, grey, cv::COLOR_BGR2GRAY);
+    std::vector<cv::Point2f> pts;
+    cv::goodFeaturesToTrack(grey, pts, 500, 0.01, 3);
+    return pts.size();
+}
+
+cv::Mat checkerboard(int size, int squares) {
+    cv::Mat c(size, size, CV_8UC3);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const bool white = ((x * squares / size) + (y * squares / size)) % 2 == 0;
+            c.at<cv::Vec3b>(y, x) = white ? cv::Vec3b(255, 255, 255) : cv::Vec3b(0, 0, 0);
+        }
+    return c;
+}
+
+TEST(Renderer, TextureDetailSeparatesPlainImagesFromPatterns) {
+    const cv::Mat uniform(256, 256, CV_8UC3, cv::Scalar(40, 120, 200));
+    Eigen::Vector3f mean;
+    EXPECT_NEAR(texture_detail(uniform, &mean), 0.0, 1e-6);
+    EXPECT_TRUE(mean.isApprox(Eigen::Vector3f(200, 120, 40) / 255.0f, 1e-5f));  // RGB order
+    // A smooth ramp (brushed metal, varnished wood at a distance): large contrast, no detail.
+    cv::Mat ramp(256, 256, CV_8UC3);
+    for (int y = 0; y < 256; ++y) ramp.row(y).setTo(cv::Scalar::all(y * 100 / 255 + 100));
+    EXPECT_LT(texture_detail(ramp), 1.0);
+    // The renderer's own pattern and a checkerboard are far above the default limit, at any
+    // resolution of the image.
+    EXPECT_GT(texture_detail(procedural_texture(0)), 2.5 * RenderSettings{}.min_texture_detail);
+    const double board = texture_detail(checkerboard(256, 16));
+    EXPECT_GT(board, 4 * RenderSettings{}.min_texture_detail);
+    EXPECT_NEAR(texture_detail(checkerboard(1024, 16)), board, 0.1 * board);
+    EXPECT_THROW(texture_detail(cv::Mat()), std::invalid_argument);
+}
+
+TEST(Renderer, PlainTextureImageGetsThePatternInItsTint) {
+    // A reddish image with a faint ramp: too plain for a corner detector.
+    cv::Mat plain(128, 128, CV_8UC3);
+    for (int y = 0; y < 128; ++y) plain.row(y).setTo(cv::Scalar(40, 50, 200 + y / 16));
+    RenderSettings as_is;
+    as_is.min_texture_detail = 0.0;
+    const cv::Mat patterned = render_image_plate(plain, RenderSettings{});
+    EXPECT_GE(corners_in(patterned), 60u);
+    EXPECT_LE(corners_in(render_image_plate(plain, as_is)), 4u);
+    RenderSettings untextured;
+    untextured.procedural_texture = false;  // no pattern at all: the image as it is
+    EXPECT_LE(corners_in(render_image_plate(plain, untextured)), 4u);
+    // The pattern carries the image's tint: red well above blue on the plate.
+    const cv::Scalar m = cv::mean(patterned(cv::Rect(40, 30, 80, 60)));
+    EXPECT_GT(m[2], 1.3 * m[0]);
+}
+
+TEST(Renderer, DetailedTextureImageIsDrawnAsItIs) {
+    const cv::Mat board = checkerboard(256, 8);
+    RenderSettings as_is;
+    as_is.min_texture_detail = 0.0;
+    const cv::Mat a = render_image_plate(board, RenderSettings{});
+    EXPECT_EQ(cv::norm(a, render_image_plate(board, as_is), cv::NORM_INF), 0.0);
+    // And it is the board, not the pattern: only near-black and near-white on the plate.
+    cv::Mat grey;
+    cv::cvtColor(a(cv::Rect(40, 30, 80, 60)), grey, cv::COLOR_BGR2GRAY);
+    cv::Mat mid = (grey > 90) & (grey < 160);
+    EXPECT_LT(cv::countNonZero(mid), grey.total() / 5);
 }
 
 TEST(Renderer, TextureIsDeterministicInTheSeed) {

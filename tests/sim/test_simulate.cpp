@@ -130,6 +130,29 @@ TEST(Simulate, UrdfShowcaseAnimatesEveryMovableJoint) {
     EXPECT_GE(seen, 6);
 }
 
+TEST(Simulate, UrdfShowcaseKeepsAtLeastTheFramesPerJoint) {
+    ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Microwave/7119/mobility.urdf");
+    SimulateOptions o;
+    o.urdf = urdf.string();
+    o.frames = 9;  // the door, the turntable, then both: 3 segments of 3 frames
+    o.min_frames_per_joint = 5;
+    const Scene s = resolve_scene(o);
+    EXPECT_EQ(s.frames, 15);
+    ASSERT_EQ(s.objects.size(), 1u);
+    ASSERT_EQ(s.objects[0].joints.size(), 2u);
+    // Each joint peaks half a segment after its segment starts: frames 2.5 and 7.5, then 12.5.
+    const auto& door = s.objects[0].joints[0].value;
+    const auto& turntable = s.objects[0].joints[1].value;
+    EXPECT_DOUBLE_EQ(door.keys[1].first, 2.5);
+    EXPECT_DOUBLE_EQ(turntable.keys[1].first, 7.5);
+    EXPECT_DOUBLE_EQ(door.keys[4].first, 12.5);
+    // More frames than the minimum asks for are kept as given.
+    o.frames = 30;
+    EXPECT_EQ(resolve_scene(o).frames, 30);
+    o.min_frames_per_joint = -1;
+    EXPECT_THROW(resolve_scene(o), InputError);
+}
+
 TEST(Simulate, BadOptionsAreInputErrors) {
     test::TempDir dir;
     SimulateOptions o = small("door", 1);

@@ -27,6 +27,12 @@ struct SuiteCase {
     std::filesystem::path logs_dir;  ///< Logs case: the articulation-logs folder
 };
 
+/// With `frames` > 0, a PartNet-Mobility case still gets at least this many frames for each
+/// joint's out-and-back and for all joints together (sim::SimulateOptions::min_frames_per_joint):
+/// at 15, what 45 frames give a model with two joints, a fridge door swings 14 deg per frame,
+/// 430 deg/s at 30 Hz, faster than any person opens it and than optical flow can follow.
+inline constexpr int kPartNetFramesPerJoint = 45;
+
 /// Suites: "quick" (every built-in scene, seed 1, default noise), "full" (every built-in scene
 /// x seeds {1,2,3} x noise scales {0,1,2}, every PartNet-Mobility model under
 /// data_dir/partnet-mobility, the articulation logs), "sim", "partnet", "logs". `frames` > 0

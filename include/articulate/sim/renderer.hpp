@@ -27,6 +27,12 @@ struct RenderSettings {
     /// Meshes without a texture image get a seeded procedural pattern (random blobs on noise),
     /// fixed to the mesh, so that feature trackers find corners; false: flat colour.
     bool procedural_texture = true;
+    /// A texture image whose detail (texture_detail) is under this many grey levels is drawn
+    /// like an untextured mesh: the procedural pattern, tinted by the image's mean colour. The
+    /// wood and metal images of PartNet-Mobility models are that plain (1.2-3.6 levels; the
+    /// pattern 18.6) and give a tracker no corners; labels and logos (24) keep their image.
+    /// 0: every image as it is. Ignored when procedural_texture is false.
+    double min_texture_detail = 6.0;
     uint64_t texture_seed = 0;
     double texture_tile = 0.25;  ///< [m] side of one repetition of the procedural pattern
     double near_plane = 0.02;    ///< [m]
@@ -68,5 +74,12 @@ private:
 
 /// The seeded procedural pattern (CV_8UC3, size x size) the renderer tiles over untextured meshes.
 cv::Mat procedural_texture(uint64_t seed, int size = 512);
+
+/// How much a texture image offers a corner detector, independent of its resolution: the
+/// standard deviation in grey levels of the image shrunk to 64 x 64 pixels (about its size on
+/// screen for a furniture part a few metres away) minus its Gaussian blur of 2 pixels, i.e. of
+/// the detail that survives the renderer's mipmapping. The image's mean colour goes to
+/// `mean_rgb` (RGB in [0, 1]) when given.
+double texture_detail(const cv::Mat& bgr, Eigen::Vector3f* mean_rgb = nullptr);
 
 }  // namespace articulate::sim

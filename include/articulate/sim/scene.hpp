@@ -100,6 +100,9 @@ std::optional<std::string> builtin_scene_json(const std::string& name);
 
 /// The scene `articulate simulate --urdf FILE` renders: every movable joint through a good part
 /// of its range, one after another and then together, seen by an automatically placed camera.
-Scene urdf_showcase_scene(const std::filesystem::path& urdf, double scale = 1.0, int frames = 0);
+/// `frames` = 0: 30 frames for each joint's out-and-back and 30 for all of them together; else
+/// that many frames, but at least `min_frames_per_joint` for each of those segments.
+Scene urdf_showcase_scene(const std::filesystem::path& urdf, double scale = 1.0, int frames = 0,
+                          int min_frames_per_joint = 0);
 
 }  // namespace articulate::sim

@@ -21,6 +21,10 @@ struct SimulateOptions {
     bool textures = true;            ///< procedural textures on meshes without texture images
     int width = 0;  ///< 0 = the scene's; otherwise the image is resized, intrinsics scaled
     double urdf_scale = 1.0;  ///< with `urdf`: multiplies every length of the model
+    /// With `urdf` and `frames`: at least this many frames for each joint's out-and-back (and
+    /// for the one of all joints together), so that a short sequence does not swing the parts
+    /// faster than a camera can follow; 0: `frames` as given.
+    int min_frames_per_joint = 0;
     std::string data_dir;     ///< shared data folder for "data:" paths; empty: $ARTICULATE_DATA,
                               ///< then ../shared/data beside the source tree
 };
