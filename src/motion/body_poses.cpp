@@ -167,26 +167,13 @@ double explained_share(const FeatureTracks& tracks, int f, const std::vector<int
     return fit_fixed_point(tracks, f, frames, T_body_camera, config.fit.inlier_threshold).share;
 }
 
-/// One body: model points at the reference frame, then a RANSAC rigid fit per frame.
-RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& features,
-                           const BodyPosesConfig& config, int body,
-                           std::vector<std::string>& warnings) {
+/// The body's poses with its frame set at frame `ref`: model points there, then a RANSAC rigid
+/// fit per frame forwards and, from a later reference, backwards.
+RigidTrajectory track_from(const FeatureTracks& tracks, const std::vector<int>& features,
+                           const BodyPosesConfig& config, int ref) {
     const int frames = tracks.num_frames();
     RigidTrajectory traj;
     for (int t = 0; t < frames; ++t) traj.push_back(Pose::Identity(), false);
-    const int ref =
-        reference_frame(tracks, features, std::max(config.min_reference_points, config.min_points),
-                        config.min_points);
-    if (ref < 0) {
-        warnings.push_back("body " + std::to_string(body) + ": never " +
-                           std::to_string(config.min_points) + " features with depth in one frame");
-        return traj;
-    }
-    if (ref > 0)
-        warnings.push_back("body " + std::to_string(body) +
-                           ": too few features at frame 0; frame " + std::to_string(ref) +
-                           " is its reference, the frames before it are fitted backwards");
-
     // Body frame: at the centroid of the features at the reference frame, camera-aligned.
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     int n = 0;
@@ -237,6 +224,58 @@ RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& 
         traj = std::move(refit);
     }
     return traj;
+}
+
+int count_valid(const RigidTrajectory& traj) {
+    return static_cast<int>(std::count(traj.valid.begin(), traj.valid.end(), true));
+}
+
+/// One body: the poses from its reference frame (track_from), and from its best-seen frame
+/// when that first reference loses the body.
+RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& features,
+                           const BodyPosesConfig& config, int body,
+                           std::vector<std::string>& warnings) {
+    const int frames = tracks.num_frames();
+    const int ref =
+        reference_frame(tracks, features, std::max(config.min_reference_points, config.min_points),
+                        config.min_points);
+    if (ref < 0) {
+        RigidTrajectory none;
+        for (int t = 0; t < frames; ++t) none.push_back(Pose::Identity(), false);
+        warnings.push_back("body " + std::to_string(body) + ": never " +
+                           std::to_string(config.min_points) + " features with depth in one frame");
+        return none;
+    }
+    const std::string name = "body " + std::to_string(body);
+    if (ref > 0)
+        warnings.push_back(name + ": too few features at frame 0; frame " + std::to_string(ref) +
+                           " is its reference, the frames before it are fitted backwards");
+    RigidTrajectory traj = track_from(tracks, features, config, ref);
+    // A reference of a few features close together (a cabinet door whose first six points lie
+    // within a few centimetres by its edge) fixes the rotation so loosely that the next frames'
+    // fits, on the same few points, fall outside the continuity gate, and as the model grows only
+    // where a pose is known, the body is lost for good, though twenty features of its own come
+    // into view a few frames later. When fewer than half the frames where the body has
+    // min_points features got a pose, its frame with the most features is tried as the reference
+    // as well, and the trajectory with more poses kept.
+    const int posed = count_valid(traj);
+    if (!config.retry_best_reference || 2 * posed >= frames) return traj;
+    std::vector<int> seen(static_cast<size_t>(frames), 0);
+    for (int f : features)
+        for (int t = 0; t < frames; ++t) seen[static_cast<size_t>(t)] += tracks.at(f, t).has_point;
+    const int trackable = static_cast<int>(
+        std::count_if(seen.begin(), seen.end(), [&](int n) { return n >= config.min_points; }));
+    const int best = static_cast<int>(std::max_element(seen.begin(), seen.end()) - seen.begin());
+    if (2 * posed >= trackable || best == ref) return traj;
+    RigidTrajectory other = track_from(tracks, features, config, best);
+    const int posed_other = count_valid(other);
+    if (posed_other <= posed) return traj;
+    warnings.push_back(name + ": " + std::to_string(posed) + " of " + std::to_string(trackable) +
+                       " frames posed from reference frame " + std::to_string(ref) + ", " +
+                       std::to_string(posed_other) + " from frame " + std::to_string(best) + " (" +
+                       std::to_string(seen[static_cast<size_t>(best)]) +
+                       " features), now its reference");
+    return other;
 }
 
 }  // namespace

@@ -233,6 +233,57 @@ TEST(BodyPoses, ReferenceWhereEnoughFeaturesAreSeenAndEarlierFramesFittedBackwar
     EXPECT_NE(r.warnings[0].find("frame 6 is its reference"), std::string::npos) << r.warnings[0];
 }
 
+// A body whose first six features lie within a centimetre of each other, seen with 3 mm of
+// noise, while the other fifteen come into view at frame 8: the rotations fitted on the six
+// alone are off by more than the continuity gate allows, and the poses from frame 0 cover
+// fewer than half the frames.
+// Its frame with the most features becomes the reference instead, and the poses from frame 8
+// on follow the exact motion of the well-spread features.
+TEST(BodyPoses, BodyLostFromAPoorReferenceIsTrackedFromItsBestSeenFrame) {
+    const int frames = 20;
+    Scene s = make_scene(frames);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> offset(-0.004, 0.004), noise(-0.003, 0.003);
+    const Eigen::Vector3d centre = s.tracks.at(20, 0).point.cast<double>();
+    std::vector<Eigen::Vector3d> cluster;
+    for (int i = 0; i < 6; ++i)
+        cluster.push_back(centre + Eigen::Vector3d(offset(rng), offset(rng), offset(rng)));
+    for (int t = 0; t < frames; ++t) {
+        for (int i = 20; i < 26; ++i) {
+            const Eigen::Vector3d p =
+                s.motion[static_cast<size_t>(t)] * cluster[static_cast<size_t>(i - 20)] +
+                Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+            s.tracks.at(i, t).point = p.cast<float>();
+        }
+        if (t < 8)
+            for (int i = 26; i < 42; ++i)
+                if (i != 40) s.tracks.at(i, t) = TrackObservation{};
+    }
+    BodyPosesConfig without;
+    without.retry_best_reference = false;
+    const BodyPosesResult poor = estimate_body_poses(s.tracks, s.labels, 2, without);
+    EXPECT_LT(poor.num_valid_frames[1], frames / 2);  // the failure this guards against
+    const BodyPosesResult r = estimate_body_poses(s.tracks, s.labels, 2, BodyPosesConfig{});
+    ASSERT_GE(r.num_valid_frames[1], frames - 8);
+    const RigidTrajectory& T1 = r.T_camera_body[1];
+    for (int t = 8; t < frames; ++t) {
+        ASSERT_TRUE(T1.valid[static_cast<size_t>(t)]) << t;
+        const Pose M = T1.T_camera_body[static_cast<size_t>(t)] * T1.T_camera_body[8].inverse();
+        const Pose truth = s.motion[static_cast<size_t>(t)] * s.motion[8].inverse();
+        EXPECT_LT(rotation_distance(M, truth), 0.01) << t;
+        // Each exact feature carried from frame 8 lands within 5 mm of where it is seen (the
+        // six noisy ones share the fits).
+        for (int i = 26; i < 40; ++i) {
+            const Eigen::Vector3d p8 = s.tracks.at(i, 8).point.cast<double>();
+            const Eigen::Vector3d pt = s.tracks.at(i, t).point.cast<double>();
+            EXPECT_LT((M * p8 - pt).norm(), 0.005) << t << " " << i;
+        }
+    }
+    bool warned = false;
+    for (const auto& w : r.warnings) warned |= w.find("now its reference") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
 TEST(BodyPoses, AssignmentGivesStillFeaturesBackAndDropsSlidingOnes) {
     // The exact labels are the oracle: feature 5 is still but labelled with the moving body
     // (clustered with a door near its hinge), feature 25 moves with body 1

@@ -19,6 +19,11 @@ struct BodyPosesConfig {
     /// if none has, the first with the most); the frames before it are fitted backwards. Three
     /// points a few centimetres apart fix a rotation only to about 10 deg under Kinect noise.
     int min_reference_points = 6;
+    /// When the poses from that reference cover fewer than half the frames where the body has
+    /// min_points features (its first few points lay so close together that the fits after
+    /// them fell outside the continuity gate), its frame with the most features is tried as the
+    /// reference as well, and the trajectory with more poses kept (a warning says so).
+    bool retry_best_reference = true;
     /// Rounds of re-estimating the model points from all their observations and every pose
     /// from those (0 = the single forward pass of Katz 2013). Each round costs one more pass
     /// of rigid fits; it helps where tracks hand over to later ones (a door turning edge-on).
