@@ -166,28 +166,24 @@ int run_run(const RunOptions& options) {
         // The features and their bodies, so that `articulate eval RUN_DIR SEQUENCE_DIR` can score
         // the segmentation against the sequence's label images.
         eval::write_tracks_csv(staging / "tracks.csv", result.tracks, result.labels);
-        int overlays = 0;
-        double overlay_seconds = 0.0;
+        // The images and the video in one pass: each frame read and drawn once.
+        const auto t0 = std::chrono::steady_clock::now();
+        report::OverlayOutputs outputs;
         if (options.overlay_every > 0) {
-            const auto t0 = std::chrono::steady_clock::now();
-            report::OverlayConfig oc;
-            oc.every = options.overlay_every;
-            overlays = report::write_overlays(*source, result.tracks, result.labels, result.model,
-                                              staging / "overlay", oc, progress);
-            overlay_seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            outputs.images_dir = staging / "overlay";
+            outputs.every = options.overlay_every;
         }
-        int video_frames = 0;
-        double fps = 0.0;
+        const double fps = report::frame_rate(result.timestamps);
         if (options.overlay_video) {
-            const auto t0 = std::chrono::steady_clock::now();
-            fps = report::frame_rate(result.timestamps);
-            video_frames = report::write_overlay_video(*source, result.tracks, result.labels,
-                                                       result.model, staging / "overlay.mp4", fps,
-                                                       report::OverlayConfig{}, progress);
-            overlay_seconds +=
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            outputs.video = staging / "overlay.mp4";
+            outputs.fps = fps;
         }
+        const report::OverlaysWritten written =
+            report::write_overlay_outputs(*source, result.tracks, result.labels, result.model,
+                                          outputs, report::OverlayConfig{}, progress);
+        const int overlays = written.images, video_frames = written.video_frames;
+        const double overlay_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         publish(staging, out);
         result.timings.push_back({"overlays", overlay_seconds});
         std::cerr << "wrote " << (out / "model.json").string() << ", model.urdf, joint_states.csv";

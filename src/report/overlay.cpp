@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -155,79 +157,128 @@ cv::Mat draw_overlay(const cv::Mat& bgr, const PinholeCamera& camera, const Feat
     return img;
 }
 
+namespace {
+
+/// The video of write_overlay_outputs: opened at the first frame, whose size every later frame
+/// must have.
+class OverlayVideo {
+public:
+    OverlayVideo(std::filesystem::path file, double fps) : file_(std::move(file)), fps_(fps) {}
+
+    void write(const cv::Mat& img, int t) {
+        if (!writer_.isOpened()) {
+            size_ = img.size();
+            // H.264 plays everywhere (browsers included); MPEG-4 Part 2 is the encoder every
+            // FFmpeg build has. OpenCV's videoio chooses the encoder; nothing here encodes.
+            for (const int fourcc : {cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
+                                     cv::VideoWriter::fourcc('m', 'p', '4', 'v')})
+                if (writer_.open(file_.string(), cv::CAP_FFMPEG, fourcc, fps_, size_) &&
+                    writer_.isOpened())
+                    break;
+            if (!writer_.isOpened())
+                throw InputError(file_.string(),
+                                 "cannot write a video there (no H.264 or MPEG-4 encoder, or the "
+                                 "folder is not writable)");
+        }
+        if (img.size() != size_)
+            throw InputError(file_.string(),
+                             "frame " + std::to_string(t) + " is " + std::to_string(img.cols) +
+                                 "x" + std::to_string(img.rows) + ", the video " +
+                                 std::to_string(size_.width) + "x" + std::to_string(size_.height));
+        writer_.write(img);
+        ++written_;
+    }
+
+    int finish() {
+        writer_.release();
+        std::error_code ec;
+        if (written_ == 0 || !std::filesystem::exists(file_, ec) ||
+            std::filesystem::file_size(file_, ec) == 0)
+            throw InputError(file_.string(),
+                             written_ == 0 ? "no frames to write" : "the video was not written");
+        return written_;
+    }
+
+    int written() const { return written_; }
+
+private:
+    std::filesystem::path file_;
+    double fps_;
+    cv::VideoWriter writer_;
+    cv::Size size_;
+    int written_ = 0;
+};
+
+}  // namespace
+
+OverlaysWritten write_overlay_outputs(io::FrameSource& source, const FeatureTracks& tracks,
+                                      const std::vector<int>& labels, const KinematicModel& model,
+                                      const OverlayOutputs& outputs, const OverlayConfig& config,
+                                      const ProgressCallback& progress) {
+    std::string why;
+    if (!config.is_valid(&why)) throw std::invalid_argument("OverlayConfig: " + why);
+    if (outputs.every < 0) throw std::invalid_argument("write_overlay_outputs: every must be >= 0");
+    const bool images = outputs.every > 0, video = !outputs.video.empty();
+    if (video && (!(outputs.fps > 0.0) || !std::isfinite(outputs.fps)))
+        throw std::invalid_argument("write_overlay_video: fps must be positive");
+    if (images) {
+        std::error_code ec;
+        std::filesystem::create_directories(outputs.images_dir, ec);
+        if (ec)
+            throw InputError(outputs.images_dir.string(), "cannot create folder: " + ec.message());
+    }
+    OverlaysWritten written;
+    if (!images && !video) return written;
+    std::optional<OverlayVideo> writer;
+    if (video) writer.emplace(outputs.video, outputs.fps);
+    source.rewind();
+    for (int t = 0; t < tracks.num_frames(); ++t) {
+        std::optional<RgbdFrame> frame = source.next();
+        if (!frame) break;
+        if (images && progress) progress("overlays", t + 1, tracks.num_frames());
+        const bool image_here = images && t % outputs.every == 0;
+        if (!image_here && !video) continue;
+        const cv::Mat img =
+            draw_overlay(frame->rgb, source.camera(), tracks, labels, model, t, config);
+        if (image_here) {
+            char name[32];
+            std::snprintf(name, sizeof(name), "%06d.png", t);
+            const std::filesystem::path file = outputs.images_dir / name;
+            if (!cv::imwrite(file.string(), img))
+                throw InputError(file.string(), "cannot write image");
+            ++written.images;
+        }
+        if (video) {
+            writer->write(img, t);
+            if (progress) progress("overlay video", writer->written(), tracks.num_frames());
+        }
+    }
+    if (video) written.video_frames = writer->finish();
+    return written;
+}
+
 int write_overlays(io::FrameSource& source, const FeatureTracks& tracks,
                    const std::vector<int>& labels, const KinematicModel& model,
                    const std::filesystem::path& dir, const OverlayConfig& config,
                    const ProgressCallback& progress) {
     std::string why;
     if (!config.is_valid(&why)) throw std::invalid_argument("OverlayConfig: " + why);
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw InputError(dir.string(), "cannot create folder: " + ec.message());
-    source.rewind();
-    int written = 0;
-    for (int t = 0; t < tracks.num_frames(); ++t) {
-        std::optional<RgbdFrame> frame = source.next();
-        if (!frame) break;
-        if (progress) progress("overlays", t + 1, tracks.num_frames());
-        if (t % config.every != 0) continue;
-        char name[32];
-        std::snprintf(name, sizeof(name), "%06d.png", t);
-        const cv::Mat img = draw_overlay(frame->rgb, source.camera(), tracks, labels, model, t, config);
-        if (!cv::imwrite((dir / name).string(), img))
-            throw InputError((dir / name).string(), "cannot write image");
-        ++written;
-    }
-    return written;
+    OverlayOutputs outputs;
+    outputs.images_dir = dir;
+    outputs.every = config.every;
+    return write_overlay_outputs(source, tracks, labels, model, outputs, config, progress).images;
 }
 
 int write_overlay_video(io::FrameSource& source, const FeatureTracks& tracks,
                         const std::vector<int>& labels, const KinematicModel& model,
                         const std::filesystem::path& file, double fps, const OverlayConfig& config,
                         const ProgressCallback& progress) {
-    std::string why;
-    if (!config.is_valid(&why)) throw std::invalid_argument("OverlayConfig: " + why);
-    if (!(fps > 0.0) || !std::isfinite(fps))
-        throw std::invalid_argument("write_overlay_video: fps must be positive");
-    source.rewind();
-    cv::VideoWriter writer;
-    cv::Size size;
-    int written = 0;
-    for (int t = 0; t < tracks.num_frames(); ++t) {
-        std::optional<RgbdFrame> frame = source.next();
-        if (!frame) break;
-        const cv::Mat img =
-            draw_overlay(frame->rgb, source.camera(), tracks, labels, model, t, config);
-        if (!writer.isOpened()) {
-            size = img.size();
-            // H.264 plays everywhere (browsers included); MPEG-4 Part 2 is the encoder every
-            // FFmpeg build has. OpenCV's videoio chooses the encoder; nothing here encodes.
-            for (const int fourcc : {cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
-                                     cv::VideoWriter::fourcc('m', 'p', '4', 'v')})
-                if (writer.open(file.string(), cv::CAP_FFMPEG, fourcc, fps, size) &&
-                    writer.isOpened())
-                    break;
-            if (!writer.isOpened())
-                throw InputError(file.string(),
-                                 "cannot write a video there (no H.264 or MPEG-4 encoder, or the "
-                                 "folder is not writable)");
-        }
-        if (img.size() != size)
-            throw InputError(file.string(),
-                             "frame " + std::to_string(t) + " is " + std::to_string(img.cols) +
-                                 "x" + std::to_string(img.rows) + ", the video " +
-                                 std::to_string(size.width) + "x" + std::to_string(size.height));
-        writer.write(img);
-        ++written;
-        if (progress) progress("overlay video", written, tracks.num_frames());
-    }
-    writer.release();
-    std::error_code ec;
-    if (written == 0 || !std::filesystem::exists(file, ec) ||
-        std::filesystem::file_size(file, ec) == 0)
-        throw InputError(file.string(),
-                         written == 0 ? "no frames to write" : "the video was not written");
-    return written;
+    OverlayOutputs outputs;
+    outputs.video = file;
+    outputs.fps = fps;
+    if (file.empty()) throw InputError("", "no file given for the overlay video");
+    return write_overlay_outputs(source, tracks, labels, model, outputs, config, progress)
+        .video_frames;
 }
 
 double frame_rate(const std::vector<double>& timestamps) {

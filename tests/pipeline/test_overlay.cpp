@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -238,6 +241,71 @@ TEST(Overlay, VideoFailuresNameTheFile) {
     test::VectorSource source(cam, grey_frames(4, 160, 120), false);
     EXPECT_THROW(report::write_overlay_video(source, tracks, {}, {}, dir / "a.mp4", 0.0, {}),
                  std::invalid_argument);
+}
+
+// The images and the video of one run come from one pass over the recording: each frame read
+// once, the images those of write_overlays pixel for pixel, the video those of
+// write_overlay_video frame for frame, and both stages' progress heard.
+TEST(Overlay, ImagesAndVideoInOnePass) {
+    constexpr int kFrames = 10, kW = 160, kH = 120;
+    struct CountingSource : test::VectorSource {
+        using VectorSource::VectorSource;
+        std::optional<RgbdFrame> next() override {
+            ++reads;
+            return VectorSource::next();
+        }
+        int reads = 0;
+    };
+    PinholeCamera cam = test::centred_camera(kW, kH, 150.0);
+    FeatureTracks tracks(1, kFrames);
+    for (int t = 0; t < kFrames; ++t) {
+        tracks.at(0, t).pixel = Eigen::Vector2f(30.0f + 8.0f * t, 60.0f);
+        tracks.at(0, t).seen = tracks.at(0, t).has_point = true;
+    }
+    const KinematicModel model = still_bodies(2);
+    report::OverlayConfig config;
+    config.every = 3;
+    test::TempDir dir;
+    CountingSource both(cam, grey_frames(kFrames, kW, kH), false);
+    report::OverlayOutputs outputs;
+    outputs.images_dir = dir / "both";
+    outputs.every = 3;
+    outputs.video = dir / "both.mp4";
+    outputs.fps = 10.0;
+    std::map<std::string, int> heard;
+    const auto progress = [&](const std::string& stage, int, int total) {
+        EXPECT_EQ(total, kFrames);
+        ++heard[stage];
+    };
+    const report::OverlaysWritten w =
+        report::write_overlay_outputs(both, tracks, {1}, model, outputs, config, progress);
+    EXPECT_EQ(w.images, 4);  // frames 0, 3, 6, 9
+    EXPECT_EQ(w.video_frames, kFrames);
+    EXPECT_EQ(both.reads, kFrames);  // one pass
+    EXPECT_EQ(heard["overlays"], kFrames);
+    EXPECT_EQ(heard["overlay video"], kFrames);
+
+    test::VectorSource alone(cam, grey_frames(kFrames, kW, kH), false);
+    ASSERT_EQ(report::write_overlays(alone, tracks, {1}, model, dir / "alone", config), 4);
+    ASSERT_EQ(
+        report::write_overlay_video(alone, tracks, {1}, model, dir / "alone.mp4", 10.0, config),
+        kFrames);
+    for (const char* name : {"000000.png", "000003.png", "000006.png", "000009.png"}) {
+        const cv::Mat a = cv::imread((dir / "both" / name).string());
+        const cv::Mat b = cv::imread((dir / "alone" / name).string());
+        ASSERT_FALSE(a.empty()) << name;
+        EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << name;
+    }
+    auto va = io::open_video(dir / "both.mp4");
+    auto vb = io::open_video(dir / "alone.mp4");
+    int frames = 0;
+    while (auto fa = va->next()) {
+        auto fb = vb->next();
+        ASSERT_TRUE(fb.has_value());
+        EXPECT_EQ(cv::norm(fa->rgb, fb->rgb, cv::NORM_INF), 0.0) << "frame " << frames;
+        ++frames;
+    }
+    EXPECT_EQ(frames, kFrames);
 }
 
 TEST(Overlay, FrameRateIsTheInverseMedianStep) {

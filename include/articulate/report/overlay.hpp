@@ -60,6 +60,29 @@ int write_overlay_video(io::FrameSource& source, const FeatureTracks& tracks,
                         const std::filesystem::path& file, double fps, const OverlayConfig& config,
                         const ProgressCallback& progress = {});
 
+/// What write_overlay_outputs writes: images of every `every`-th frame into `images_dir` (when
+/// `every` > 0) and the overlay of every frame as the video `video` at `fps` (when `video` is
+/// not empty).
+struct OverlayOutputs {
+    std::filesystem::path images_dir;
+    int every = 0;
+    std::filesystem::path video;
+    double fps = 30.0;
+};
+
+struct OverlaysWritten {
+    int images = 0;
+    int video_frames = 0;
+};
+
+/// write_overlays and write_overlay_video in one pass over the recording: each frame is read
+/// and drawn once for both. Throws and reports progress as they do (both stages' progress when
+/// both are asked for).
+OverlaysWritten write_overlay_outputs(io::FrameSource& source, const FeatureTracks& tracks,
+                                      const std::vector<int>& labels, const KinematicModel& model,
+                                      const OverlayOutputs& outputs, const OverlayConfig& config,
+                                      const ProgressCallback& progress = {});
+
 /// [Hz] The frame rate of a recording from its timestamps [s]: the inverse of the median step
 /// between consecutive frames; 30 (the Kinect's rate) when no step is positive or the rate lies
 /// outside 1-240 Hz (timestamps in other units than seconds).
