@@ -1,19 +1,26 @@
 // ROS 1 bags (format 2.0) through rosbag_storage: colour and depth images as RGB-D frames.
 //
-// rosbag_storage indexes the bag and reads the raw bytes of each message; the three message
+// rosbag_storage indexes the bag and reads the raw bytes of each message. A bag without its
+// index (a recording cut short: the index is written at close) is read record by record here
+// instead (scan_unindexed), as rosbag_storage's C++ API has no reindexing (only the Python
+// `rosbag reindex` does that). The three message
 // types used here (sensor_msgs/Image, CompressedImage, CameraInfo) are decoded from those
 // bytes below, after their MD5 sums confirm the layout. The generated message headers
 // (libsensor-msgs-dev) do not compile as C++20 (they use std::allocator<void>::rebind, removed
 // in C++20), and the ROS wire format of these three types is a fixed, documented layout
 // (ROS serialization: little-endian integers, strings and arrays prefixed by a uint32 length).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -77,6 +84,122 @@ std::optional<std::uint64_t> index_position(const fs::path& file) {
         }
     }
     return std::nullopt;
+}
+
+/// One message of a bag read record by record: its connection's topic and type, record time,
+/// and where its bytes lie in the file.
+struct RawMessage {
+    std::string topic, datatype, md5;
+    double time = 0.0;  ///< [s] record time
+    std::uint64_t offset = 0;
+    std::uint32_t size = 0;
+};
+
+/// The "name=value" fields of a record header (format 2.0).
+std::map<std::string, std::string> header_fields(const std::string& h) {
+    std::map<std::string, std::string> out;
+    for (size_t at = 0; at + 4 <= h.size();) {
+        std::uint32_t n = 0;
+        std::memcpy(&n, h.data() + at, 4);
+        at += 4;
+        if (n > h.size() - at) throw std::out_of_range("a record header ends early");
+        const std::string field = h.substr(at, n);
+        at += n;
+        const size_t eq = field.find('=');
+        if (eq == std::string::npos) throw std::out_of_range("a record header field has no '='");
+        out[field.substr(0, eq)] = field.substr(eq + 1);
+    }
+    return out;
+}
+
+template <class T>
+T field_value(const std::map<std::string, std::string>& f, const std::string& name) {
+    T v{};
+    const auto it = f.find(name);
+    if (it == f.end() || it->second.size() != sizeof v)
+        throw std::out_of_range("a record without its " + name + " field");
+    std::memcpy(&v, it->second.data(), sizeof v);
+    return v;
+}
+
+/// The messages of a bag without an index, read record by record (the format 2.0 layout: the
+/// bag header record, then chunks of connection and message-data records, each chunk followed
+/// by its index records; a chunk still open when the recording stopped has size 0 and its
+/// records follow it directly). Stops at the first record the file cuts off; `cut` says whether
+/// one was. Throws std::out_of_range on a malformed record and std::runtime_error on a
+/// compressed chunk (bz2, lz4: not read here).
+std::vector<RawMessage> scan_unindexed(const fs::path& file, bool& cut) {
+    std::ifstream in(file, std::ios::binary);
+    const std::uint64_t size = fs::file_size(file);
+    std::map<std::uint32_t, std::array<std::string, 3> > connections;  // topic, type, md5
+    std::vector<RawMessage> out;
+    cut = false;
+    // Reads the records of [pos, end); false when one is cut off at `end`.
+    const std::function<bool(std::uint64_t, std::uint64_t, bool)> records =
+        [&](std::uint64_t pos, std::uint64_t end, bool top) -> bool {
+        while (pos < end) {
+            std::uint32_t header_len = 0, data_len = 0;
+            if (end - pos < 4) return false;
+            in.seekg(static_cast<std::streamoff>(pos));
+            in.read(reinterpret_cast<char*>(&header_len), 4);
+            if (end - pos - 4 < header_len + 4ull) return false;
+            std::string h(header_len, '\0');
+            in.read(h.data(), header_len);
+            in.read(reinterpret_cast<char*>(&data_len), 4);
+            const std::uint64_t data = pos + 8 + header_len;
+            if (!in)
+                throw std::out_of_range("cannot read the record at byte " + std::to_string(pos));
+            const auto f = header_fields(h);
+            const std::uint8_t op = field_value<std::uint8_t>(f, "op");
+            const bool whole = end - data >= data_len;
+            if (op == 0x05 && top) {  // chunk
+                const auto c = f.find("compression");
+                if (c == f.end() || c->second != "none")
+                    throw std::runtime_error(
+                        "its chunks are compressed (" + (c == f.end() ? "?" : c->second) +
+                        "), which is read only through the index; `rosbag reindex` restores it");
+                // A chunk the file cuts off still holds whole records before the cut.
+                if (data_len > 0 && !records(data, whole ? data + data_len : end, false))
+                    return false;
+                if (!whole) return false;
+            } else if (!whole) {
+                return false;
+            } else if (op == 0x07) {  // connection: its header holds the topic, its data the type
+                std::string d(data_len, '\0');
+                in.read(d.data(), data_len);
+                const auto c = header_fields(d);
+                const auto get = [&](const char* k) {
+                    const auto it = c.find(k);
+                    return it == c.end() ? std::string() : it->second;
+                };
+                const auto topic = f.find("topic");
+                connections[field_value<std::uint32_t>(f, "conn")] = {
+                    topic == f.end() ? get("topic") : topic->second, get("type"), get("md5sum")};
+            } else if (op == 0x02) {  // message data
+                const auto c = connections.find(field_value<std::uint32_t>(f, "conn"));
+                if (c == connections.end())
+                    throw std::out_of_range("a message at byte " + std::to_string(pos) +
+                                            " of a connection not yet defined");
+                const std::uint64_t t = field_value<std::uint64_t>(f, "time");
+                RawMessage m;
+                m.topic = c->second[0];
+                m.datatype = c->second[1];
+                m.md5 = c->second[2];
+                m.time = static_cast<double>(t & 0xffffffffu) +
+                         static_cast<double>(t >> 32) * 1e-9;  // sec, then nsec
+                m.offset = data;
+                m.size = data_len;
+                out.push_back(std::move(m));
+            } else if (op != 0x03 && op != 0x04 && op != 0x06) {  // bag header, index, chunk info
+                throw std::out_of_range("a record of unknown kind (op " + std::to_string(op) +
+                                        ") at byte " + std::to_string(pos));
+            }
+            pos = data + data_len;
+        }
+        return true;
+    };
+    cut = !records(13, size, true);
+    return out;
 }
 
 constexpr const char* kImageType = "sensor_msgs/Image";
@@ -160,18 +283,20 @@ struct Decoded {
 /// What a topic carries, from its first message.
 enum class Role { None, Colour, Depth };
 
+/// A message of the bag: through rosbag_storage's index, or where a bag read record by record
+/// holds its bytes.
+struct Message {
+    std::optional<rosbag::MessageInstance> instance;
+    std::uint64_t offset = 0;
+    std::uint32_t size = 0;
+    double time = 0.0;  ///< [s] record time
+};
+
 struct Topic {
     std::string name, datatype;
     Role role = Role::None;
-    std::vector<rosbag::MessageInstance> messages;  // in time order
+    std::vector<Message> messages;  // in time order
 };
-
-std::vector<std::uint8_t> raw_bytes(const rosbag::MessageInstance& m) {
-    std::vector<std::uint8_t> buf(m.size());
-    ros::serialization::OStream s(buf.data(), static_cast<std::uint32_t>(buf.size()));
-    m.write(s);
-    return buf;
-}
 
 bool colour_encoding(const std::string& e) {
     return e == "bgr8" || e == "rgb8" || e == "bgra8" || e == "rgba8" || e == "mono8";
@@ -180,11 +305,11 @@ bool depth_encoding(const std::string& e) { return e == "16UC1" || e == "mono16"
 
 /// The role of an image message: colour for 8-bit colour or grey, depth for 16-bit millimetres
 /// or float metres (REP 118); a compressed image is colour unless it is compressedDepth.
-Role role_of(const rosbag::MessageInstance& m, const std::string& where) {
-    const std::vector<std::uint8_t> buf = raw_bytes(m);
+Role role_of(const std::string& datatype, const std::vector<std::uint8_t>& buf,
+             const std::string& where) {
     Reader r(buf, where);
     r.header();
-    if (m.getDataType() == kImageType) {
+    if (datatype == kImageType) {
         r.u32();
         r.u32();
         const std::string enc = r.str();
@@ -196,12 +321,12 @@ Role role_of(const rosbag::MessageInstance& m, const std::string& where) {
                                                                            : Role::None;
 }
 
-Decoded decode(const rosbag::MessageInstance& m, Role role, const std::string& where) {
-    const std::vector<std::uint8_t> buf = raw_bytes(m);
+Decoded decode(const std::string& datatype, const std::vector<std::uint8_t>& buf, Role role,
+               const std::string& where) {
     Reader r(buf, where);
     Decoded d;
     d.stamp = r.header();
-    if (m.getDataType() == kCompressedType) {
+    if (datatype == kCompressedType) {
         const std::string format = r.str();
         auto [p, n] = r.bytes();
         if (role == Role::Depth) {
@@ -272,8 +397,8 @@ Decoded decode(const rosbag::MessageInstance& m, Role role, const std::string& w
 }
 
 /// fx, fy, cx, cy from a CameraInfo's K, for an image of width x height.
-std::optional<PinholeCamera> camera_of(const rosbag::MessageInstance& m, const std::string& where) {
-    const std::vector<std::uint8_t> buf = raw_bytes(m);
+std::optional<PinholeCamera> camera_of(const std::vector<std::uint8_t>& buf,
+                                       const std::string& where) {
     Reader r(buf, where);
     r.header();
     PinholeCamera c;
@@ -306,27 +431,47 @@ public:
         if (fs::file_size(file) == 0) throw InputError(file.string(), "empty file (0 bytes)");
         if (!is_rosbag_file(file))
             throw InputError(file.string(), "not a ROS bag (no '#ROSBAG V2.0' header)");
-        const std::string no_index =
-            "the bag has no index, as when a recording is cut short; `rosbag reindex` restores it";
+        // Without its index (never written: the recording was cut short, or the header was
+        // rewritten with an index past the end) the bag is read record by record.
+        bool indexed = true;
         try {
             bag_.open(file.string(), rosbag::bagmode::Read);
         } catch (const rosbag::BagUnindexedException&) {
-            throw InputError(file.string(), no_index);
+            indexed = false;
         } catch (const rosbag::BagException& e) {
             const std::optional<std::uint64_t> pos = index_position(file);
-            if (pos && *pos >= fs::file_size(file))
-                throw InputError(file.string(), no_index + " (it was cut after " +
-                                                    std::to_string(fs::file_size(file)) +
-                                                    " bytes; the index begins at byte " +
-                                                    std::to_string(*pos) + ")");
-            throw InputError(file.string(), std::string("cannot read the bag: ") + e.what());
+            if (!(pos && *pos >= fs::file_size(file)))
+                throw InputError(file.string(), std::string("cannot read the bag: ") + e.what());
+            indexed = false;
         }
         try {
-            scan();
+            if (indexed) {
+                scan_indexed();
+            } else {
+                bool cut = false;
+                const std::vector<RawMessage> raw = scan_unindexed(file, cut);
+                index_note_ = "none: read record by record (" + std::to_string(raw.size()) +
+                              " messages" + (cut ? "; the last record is cut off" : "") + ")";
+                for (const RawMessage& m : raw) {
+                    Message msg;
+                    msg.offset = m.offset;
+                    msg.size = m.size;
+                    msg.time = m.time;
+                    add(m.topic, m.datatype, m.md5, std::move(msg));
+                }
+                if (topics_.empty())
+                    throw InputError(file.string(),
+                                     "the bag has no index and no complete message before it "
+                                     "ends (a recording cut short)");
+            }
+            choose();
         } catch (const rosbag::BagException& e) {
             throw InputError(file.string(), std::string("cannot read the bag: ") + e.what());
         } catch (const std::out_of_range& e) {
             throw InputError(file.string(), e.what());
+        } catch (const std::runtime_error& e) {
+            if (dynamic_cast<const InputError*>(&e)) throw;
+            throw InputError(file.string(), std::string("has no index, and ") + e.what());
         }
     }
 
@@ -338,7 +483,8 @@ public:
         return {{"colour_topic", colour_->name + " (" + colour_->datatype + ")"},
                 {"depth_topic", depth_ ? depth_->name + " (" + depth_->datatype + ")" : "none"},
                 {"camera_info_topic",
-                 camera_info_.empty() ? "none (default intrinsics)" : camera_info_}};
+                 camera_info_.empty() ? "none (default intrinsics)" : camera_info_},
+                {"index", index_note_.empty() ? "yes" : index_note_}};
     }
     void rewind() override { next_ = 0; }
 
@@ -347,7 +493,7 @@ public:
         const size_t i = next_++;
         RgbdFrame f;
         f.index = static_cast<int>(i);
-        const rosbag::MessageInstance& m = colour_->messages[i];
+        const Message& m = colour_->messages[i];
         const Decoded c = read(m, Role::Colour, *colour_, i);
         if (c.image.cols != camera_.width || c.image.rows != camera_.height)
             throw InputError(where(*colour_, i), "is " + std::to_string(c.image.cols) + "x" +
@@ -358,7 +504,7 @@ public:
         f.rgb = c.image;
         f.timestamp = c.stamp;
         if (depth_) {
-            const std::optional<size_t> j = nearest_depth(m.getTime().toSec());
+            const std::optional<size_t> j = nearest_depth(m.time);
             if (j) {
                 const Decoded d = read(depth_->messages[*j], Role::Depth, *depth_, *j);
                 if (d.image.size() != f.rgb.size())
@@ -383,9 +529,26 @@ private:
         return file_.string() + ": topic " + t.name + ", message " + std::to_string(i);
     }
 
-    Decoded read(const rosbag::MessageInstance& m, Role role, const Topic& t, size_t i) const {
+    /// The message's bytes (ROS serialization), through rosbag_storage or from the file.
+    std::vector<std::uint8_t> bytes(const Message& m, const std::string& where) const {
+        if (m.instance) {
+            std::vector<std::uint8_t> buf(m.instance->size());
+            ros::serialization::OStream s(buf.data(), static_cast<std::uint32_t>(buf.size()));
+            m.instance->write(s);
+            return buf;
+        }
+        std::vector<std::uint8_t> buf(m.size);
+        if (!raw_.is_open()) raw_.open(file_, std::ios::binary);
+        raw_.clear();
+        raw_.seekg(static_cast<std::streamoff>(m.offset));
+        raw_.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(buf.size()));
+        if (!raw_) throw InputError(where, "cannot read its bytes");
+        return buf;
+    }
+
+    Decoded read(const Message& m, Role role, const Topic& t, size_t i) const {
         try {
-            return decode(m, role, where(t, i));
+            return decode(t.datatype, bytes(m, where(t, i)), role, where(t, i));
         } catch (const rosbag::BagException& e) {
             throw InputError(where(t, i), std::string("cannot read: ") + e.what());
         } catch (const std::out_of_range& e) {
@@ -393,23 +556,33 @@ private:
         }
     }
 
-    /// Sorts the bag's image and camera-info topics, picks the colour and depth topics (the
-    /// ones with the most messages; among depth topics a registered or aligned one first) and
-    /// the colour camera's intrinsics.
-    void scan() {
+    /// Files a message under its topic: image and camera-info messages of the known layouts
+    /// (their MD5 sums), the role of an image topic from its first message.
+    void add(const std::string& topic, const std::string& type, const std::string& md5, Message m) {
+        const bool image = type == kImageType && md5 == kImageMd5;
+        const bool compressed = type == kCompressedType && md5 == kCompressedMd5;
+        const bool info = type == kCameraInfoType && md5 == kCameraInfoMd5;
+        Topic& t = topics_[topic];
+        t.name = topic;
+        t.datatype = type;
+        if (!image && !compressed && !info) return;
+        if (t.messages.empty() && !info) t.role = role_of(type, bytes(m, where(t, 0)), where(t, 0));
+        t.messages.push_back(std::move(m));
+    }
+
+    void scan_indexed() {
         rosbag::View view(bag_);
         for (const rosbag::MessageInstance& m : view) {
-            const std::string& type = m.getDataType();
-            const bool image = type == kImageType && m.getMD5Sum() == kImageMd5;
-            const bool compressed = type == kCompressedType && m.getMD5Sum() == kCompressedMd5;
-            const bool info = type == kCameraInfoType && m.getMD5Sum() == kCameraInfoMd5;
-            Topic& t = topics_[m.getTopic()];
-            t.name = m.getTopic();
-            t.datatype = type;
-            if (!image && !compressed && !info) continue;
-            if (t.messages.empty() && !info) t.role = role_of(m, where(t, 0));
-            t.messages.push_back(m);
+            Message msg;
+            msg.instance.emplace(m);
+            msg.time = m.getTime().toSec();
+            add(m.getTopic(), m.getDataType(), m.getMD5Sum(), std::move(msg));
         }
+    }
+
+    /// Picks the colour and depth topics (the ones with the most messages; among depth topics a
+    /// registered or aligned one first) and the colour camera's intrinsics.
+    void choose() {
         const auto pick = [&](Role role) -> Topic* {
             Topic* best = nullptr;
             const auto registered = [](const Topic& t) {
@@ -445,8 +618,8 @@ private:
                                  topic_list(topics_));
         depth_ =
             wanted_.depth.empty() ? pick(Role::Depth) : named(wanted_.depth, Role::Depth, "depth");
-        for (const auto& m : depth_ ? depth_->messages : std::vector<rosbag::MessageInstance>{})
-            depth_times_.push_back(m.getTime().toSec());
+        if (depth_)
+            for (const Message& m : depth_->messages) depth_times_.push_back(m.time);
 
         // The first frame sets the image size; the intrinsics come from the colour topic's
         // camera_info (its sibling topic, as image_transport publishes them), else from any
@@ -457,7 +630,7 @@ private:
         std::optional<PinholeCamera> cam;
         const auto try_info = [&](const Topic& t) {
             if (cam || t.datatype != kCameraInfoType || t.messages.empty()) return;
-            cam = camera_of(t.messages.front(), where(t, 0));
+            cam = camera_of(bytes(t.messages.front(), where(t, 0)), where(t, 0));
             if (cam && (cam->width != first.image.cols || cam->height != first.image.rows))
                 cam.reset();
             if (cam) camera_info_ = t.name;
@@ -491,6 +664,8 @@ private:
     Topic* depth_ = nullptr;
     std::vector<double> depth_times_;
     std::string camera_info_;  ///< the topic the intrinsics come from; empty: the default
+    std::string index_note_;   ///< empty: the bag's index was read; else how it was read
+    mutable std::ifstream raw_;  ///< a bag read record by record
     PinholeCamera camera_;
     size_t next_ = 0;
 };

@@ -7,9 +7,12 @@
 
 namespace articulate::test {
 
-void write_bag(const std::filesystem::path& file, const std::vector<BagMessage>& messages) {
+void write_bag(const std::filesystem::path& file, const std::vector<BagMessage>& messages, bool bz2,
+               std::uint32_t chunk_bytes) {
     rosbag::Bag bag;
     bag.open(file.string(), rosbag::bagmode::Write);
+    if (bz2) bag.setCompression(rosbag::compression::BZ2);
+    if (chunk_bytes > 0) bag.setChunkThreshold(chunk_bytes);
     for (const BagMessage& m : messages) {
         const ros::Time t(m.time);
         // Every message gets the same header and is written at its record time.

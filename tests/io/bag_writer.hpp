@@ -21,6 +21,9 @@ struct BagMessage {
     double fx = 0, fy = 0, cx = 0, cy = 0;  ///< CameraInfo
 };
 
-void write_bag(const std::filesystem::path& file, const std::vector<BagMessage>& messages);
+/// `bz2`: chunks compressed with bzip2 (else none); `chunk_bytes` > 0: rosbag's chunk threshold
+/// (its default 768 KiB holds every test bag in one chunk).
+void write_bag(const std::filesystem::path& file, const std::vector<BagMessage>& messages,
+               bool bz2 = false, std::uint32_t chunk_bytes = 0);
 
 }  // namespace articulate::test

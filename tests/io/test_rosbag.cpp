@@ -91,6 +91,13 @@ std::string input_error(F&& f) {
     return "";
 }
 
+/// Copies the first `bytes` of `from` to `to`: a recording cut short.
+void cut_copy(const fs::path& from, const fs::path& to, std::uintmax_t bytes) {
+    std::ifstream in(from, std::ios::binary);
+    std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(to, std::ios::binary) << all.substr(0, bytes);
+}
+
 }  // namespace
 
 // Colour and registered depth with their camera_info: every pixel as written, depth in metres,
@@ -124,7 +131,8 @@ TEST(Rosbag, ColourDepthAndIntrinsicsAsWritten) {
     EXPECT_EQ(src->details(),
               (Details{{"colour_topic", "/camera/rgb/image_raw (sensor_msgs/Image)"},
                        {"depth_topic", "/camera/depth_registered/image_raw (sensor_msgs/Image)"},
-                       {"camera_info_topic", "/camera/rgb/camera_info"}}));
+                       {"camera_info_topic", "/camera/rgb/camera_info"},
+                       {"index", "yes"}}));
     for (int pass = 0; pass < 2; ++pass) {  // and again after rewind
         for (int t = 0; t < 5; ++t) {
             const auto f = src->next();
@@ -286,17 +294,17 @@ TEST(Rosbag, BadInputNamesTheProblem) {
     expect_error(dir / "empty.bag", "empty", true);
     expect_error(dir / "missing.bag", "not found", true);
 
-    // A bag cut short: the index is written last, at close.
+    // Bags cut short (the index is written last, at close) with nothing to read before the cut,
+    // or compressed chunks, which are read only through the index.
     std::vector<BagMessage> msgs;
     for (int t = 0; t < 4; ++t)
         msgs.push_back(image("/cam/image", 1.0 + t / 30.0, random_colour(t), "bgr8"));
     test::write_bag(dir / "full.bag", msgs);
-    {
-        std::ifstream in(dir / "full.bag", std::ios::binary);
-        std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        std::ofstream(dir / "cut.bag", std::ios::binary) << all.substr(0, all.size() / 2);
-    }
-    expect_error(dir / "cut.bag", "no index", true);
+    cut_copy(dir / "full.bag", dir / "header.bag", 5000);  // the bag header record and a bit
+    expect_error(dir / "header.bag", "no complete message", true);
+    test::write_bag(dir / "bz2.bag", msgs, true);
+    cut_copy(dir / "bz2.bag", dir / "bz2_cut.bag", fs::file_size(dir / "bz2.bag") / 2);
+    expect_error(dir / "bz2_cut.bag", "has no index, and its chunks are compressed (bz2)", true);
 
     test::write_bag(dir / "info.bag", {camera_info("/cam/camera_info", 1.0, 500, 500, 32, 24)});
     expect_error(dir / "info.bag", "no colour image topic", true);
@@ -326,20 +334,81 @@ TEST(Rosbag, BadInputNamesTheProblem) {
     expect_error(dir / "unreg.bag", "registered to the colour camera", false);
 }
 
-// The real bags of the shared data are truncated (1-2 frames each): rosbag_storage cannot open
-// a bag without its index, and the reader says so.
-TEST(Rosbag, RealTruncatedBagsSayTheyHaveNoIndex) {
-    ARTICULATE_REQUIRE_DATA(bags, "rosbag");
-    int seen = 0;
-    for (const auto& e : fs::directory_iterator(bags)) {
-        if (e.path().extension() != ".bag") continue;
-        ++seen;
-        const auto r = test::run_cli({"info", e.path().string()});
-        EXPECT_EQ(r.exit_code, 2) << e.path();
-        EXPECT_NE(r.err.find(e.path().string() + ": the bag has no index"), std::string::npos)
-            << r.err;
+// A bag cut short has no index; it is read record by record up to the cut, whether the cut falls
+// inside a chunk (one chunk: the default threshold) or after whole chunks (small chunks), and
+// gives the frames of the whole bag before the cut, pixel for pixel, with their depth.
+TEST(Rosbag, BagCutShortIsReadRecordByRecord) {
+    TempDir dir;
+    std::vector<BagMessage> msgs;
+    for (int t = 0; t < 8; ++t) {
+        msgs.push_back(image("/cam/image", 1.0 + t / 30.0, random_colour(t), "bgr8"));
+        msgs.push_back(image("/cam/depth_registered", 1.0 + t / 30.0, random_depth_mm(t), "16UC1"));
     }
-    EXPECT_EQ(seen, 2);
+    for (const std::uint32_t chunk : {0u, 20000u}) {
+        const fs::path full = dir / ("full" + std::to_string(chunk) + ".bag");
+        const fs::path cut = dir / ("cut" + std::to_string(chunk) + ".bag");
+        test::write_bag(full, msgs, false, chunk);
+        cut_copy(full, cut, fs::file_size(full) * 6 / 10);
+        auto whole = io::open_frame_source(full);
+        auto part = io::open_frame_source(cut);
+        EXPECT_GE(part->num_frames(), 3) << chunk;
+        EXPECT_LT(part->num_frames(), 8) << chunk;
+        EXPECT_TRUE(part->has_depth());
+        std::string index;
+        for (const auto& [k, v] : part->details())
+            if (k == "index") index = v;
+        EXPECT_NE(index.find("none: read record by record"), std::string::npos) << index;
+        EXPECT_NE(index.find("the last record is cut off"), std::string::npos) << index;
+        int n = 0;
+        while (auto f = part->next()) {
+            auto g = whole->next();
+            ASSERT_TRUE(g.has_value());
+            EXPECT_TRUE(same(f->rgb, g->rgb)) << chunk << " frame " << n;
+            EXPECT_TRUE(same(f->depth, g->depth)) << chunk << " frame " << n;
+            EXPECT_DOUBLE_EQ(f->timestamp, g->timestamp);
+            ++n;
+        }
+        EXPECT_EQ(n, part->num_frames());
+    }
+}
+
+// The real bags of the shared data are truncated (1-2 frames each, no index): read record by
+// record. Their records, parsed independently (a script walking the format 2.0 records):
+// videos_rb5.bag holds one whole message (original_dm, a 640x480 mono8 Image) before the cut;
+// videos_rb3.bag three chunks and an open one with 9 whole messages of 8 Image topics,
+// filled_dm and original_dm with 2 each, original_color (bgr8) with 1.
+TEST(Rosbag, RealTruncatedBagsAreReadRecordByRecord) {
+    ARTICULATE_REQUIRE_DATA(bags, "rosbag");
+    const auto info = [&](const std::string& name, const std::string& topic) {
+        std::vector<std::string> args = {"info", (bags / name).string()};
+        if (!topic.empty()) args.insert(args.end(), {"--colour-topic", topic});
+        return test::run_cli(args);
+    };
+    const auto r5 = info("videos_rb5.bag", "");
+    EXPECT_EQ(r5.exit_code, 0) << r5.err;
+    EXPECT_NE(r5.out.find("index:               none: read record by record (1 messages; the "
+                          "last record is cut off)"),
+              std::string::npos)
+        << r5.out;
+    EXPECT_NE(r5.out.find("frames_read:         1"), std::string::npos) << r5.out;
+    const auto r3 = info("videos_rb3.bag", "original_color");
+    EXPECT_EQ(r3.exit_code, 0) << r3.err;
+    EXPECT_NE(r3.out.find("(9 messages; the last record is cut off)"), std::string::npos) << r3.out;
+    EXPECT_NE(r3.out.find("frames_read:         1"), std::string::npos) << r3.out;
+    EXPECT_NE(r3.out.find("width:               640"), std::string::npos) << r3.out;
+    auto src = io::open_rosbag(bags / "videos_rb3.bag", {"original_color", ""});
+    const auto f = src->next();
+    ASSERT_TRUE(f.has_value());
+    cv::Scalar mean, sd;
+    cv::meanStdDev(f->rgb, mean, sd);
+    EXPECT_GT(sd[0], 10.0);  // a picture, not a blank
+    // `run` needs depth, which these bags do not hold as metric images.
+    test::TempDir out;
+    const auto run =
+        test::run_cli({"run", (bags / "videos_rb3.bag").string(), "--out", (out / "r").string()});
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.err.find("has no depth images"), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(out / "r" / "model.json"));
 }
 
 // A simulated sequence recorded as a bag (colour bgr8, depth 16UC1 mm, camera_info): `info`
