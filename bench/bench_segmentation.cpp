@@ -96,6 +96,22 @@ void BM_Kinematics(benchmark::State& state) {
 BENCHMARK(BM_Kinematics)->Args({300, 150})->Args({1000, 150})->Args({3000, 150})
     ->Unit(benchmark::kMillisecond);
 
+// The same with the bootstrap spread of each hinge's axis, as the pipeline runs it
+// (JointFitConfig::hinge_resamples = 32); not part of the paper's joint detection.
+void BM_KinematicsWithHingeSpread(benchmark::State& state) {
+    const FeatureTracks tracks =
+        make_scene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+    const auto seg = segmentation::segment_greedy(tracks, segmentation::GreedyConfig{});
+    const auto poses =
+        motion::estimate_body_poses(tracks, seg.labels, seg.num_bodies, motion::BodyPosesConfig{});
+    kinematics::KinematicsConfig config;
+    config.joint.hinge_resamples = 32;
+    for (auto _ : state)
+        benchmark::DoNotOptimize(
+            kinematics::estimate_kinematics(tracks, seg.labels, poses.T_camera_body, config));
+}
+BENCHMARK(BM_KinematicsWithHingeSpread)->Args({300, 150})->Unit(benchmark::kMillisecond);
+
 // The pipeline's check of every feature against its body's poses (motion::assign_features),
 // run between the poses and the joints; on this scene it changes no label, so no second pose
 // pass follows.

@@ -104,7 +104,13 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
         out << "  " << j.parent << " -> " << j.child << ": " << to_string(j.type);
         if (j.type == JointType::Revolute || j.type == JointType::Prismatic)
             out << " axis " << vec3(j.axis) << " origin " << vec3(j.origin);
-        out << " confidence " << std::fixed << std::setprecision(3) << j.confidence << "\n";
+        out << " confidence " << std::fixed << std::setprecision(3) << j.confidence;
+        // The hinge's spread under the bootstrap over its features: what the type's
+        // confidence, which saturates, does not say.
+        if (std::isfinite(j.axis_std) && std::isfinite(j.origin_std))
+            out << " (axis +/- " << std::setprecision(1) << j.axis_std * 180.0 / M_PI
+                << " deg, +/- " << std::setprecision(0) << j.origin_std * 1000.0 << " mm)";
+        out << "\n";
     }
     if (!r.articulation_observed) out << "no articulation observed: " << r.message << "\n";
 }

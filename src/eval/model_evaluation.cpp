@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include "articulate/eval/adjusted_rand.hpp"
@@ -72,6 +73,8 @@ JointScore score_joint(const Joint& tj, const KinematicModel& estimate, const Ki
         if (s.type_correct && tj.type == JointType::Revolute) {
             s.axis_position_m = axis_position_error(ej.origin, ej.axis, tj.origin, tj.axis,
                                                     centroid_of(truth, tj.child, ev));
+            s.axis_std_deg = ej.axis_std * 180.0 / std::numbers::pi;
+            s.axis_position_std_m = ej.origin_std;
         }
         break;
     }
@@ -93,7 +96,10 @@ nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 
 }  // namespace
 
-JointScore::JointScore() : axis_angle_deg(kNaN), axis_position_m(kNaN) { value.rmse = kNaN; }
+JointScore::JointScore()
+    : axis_angle_deg(kNaN), axis_position_m(kNaN), axis_std_deg(kNaN), axis_position_std_m(kNaN) {
+    value.rmse = kNaN;
+}
 BodyScore::BodyScore() : match_score(kNaN) {}
 
 ModelEvaluation evaluate_model(const KinematicModel& estimate, const KinematicModel& truth,
@@ -210,6 +216,8 @@ nlohmann::json to_json(const ModelEvaluation& e) {
             {"type_correct", s.type_correct},
             {"axis_angle_error_deg", number(s.axis_angle_deg)},
             {"axis_position_error_m", number(s.axis_position_m)},
+            {"axis_std_deg", number(s.axis_std_deg)},
+            {"axis_position_std_m", number(s.axis_position_std_m)},
             {"value_rmse", number(s.value.rmse)},
             {"value_unit", s.true_type == JointType::Revolute ? "deg" : "mm"},
             {"value_frames", s.value.frames},
@@ -271,6 +279,9 @@ std::string to_text(const ModelEvaluation& e) {
         if (std::isfinite(s.axis_angle_deg)) os << ", axis angle " << s.axis_angle_deg << " deg";
         if (std::isfinite(s.axis_position_m))
             os << ", axis position " << s.axis_position_m * 1000.0 << " mm";
+        if (std::isfinite(s.axis_std_deg) && std::isfinite(s.axis_position_std_m))
+            os << " (the estimate's spread: " << s.axis_std_deg << " deg, "
+               << s.axis_position_std_m * 1000.0 << " mm)";
         if (std::isfinite(s.value.rmse))
             os << ", value RMSE " << s.value.rmse
                << (s.true_type == JointType::Revolute ? " deg" : " mm");

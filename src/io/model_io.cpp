@@ -100,6 +100,9 @@ json model_to_json(const KinematicModel& model) {
                    {"origin", vec3(j.origin)},   {"confidence", j.confidence},
                    {"probabilities", probs},     {"values", values}};
         if (j.limits) jj["limits"] = {(*j.limits)[0], (*j.limits)[1]};
+        // The bootstrap spread of a hinge's axis, where estimated (docs/formats.md).
+        if (std::isfinite(j.axis_std)) jj["axis_std"] = j.axis_std;
+        if (std::isfinite(j.origin_std)) jj["origin_std"] = j.origin_std;
         joints.push_back(jj);
     }
     return {{"bodies", bodies}, {"joints", joints}};
@@ -171,6 +174,13 @@ KinematicModel model_from_json(const json& j, const std::string& source) {
         }
         if (jj.contains("limits") && jj["limits"].is_array() && jj["limits"].size() == 2)
             joint.limits = std::array<double, 2>{jj["limits"][0].get<double>(), jj["limits"][1].get<double>()};
+        for (const auto& [key, out] :
+             {std::pair{"axis_std", &joint.axis_std}, std::pair{"origin_std", &joint.origin_std}}) {
+            if (!jj.contains(key)) continue;
+            if (!jj[key].is_number() || !(jj[key].get<double>() >= 0.0))
+                throw InputError(source, where + ": \"" + key + "\" must be a number >= 0");
+            *out = jj[key].get<double>();
+        }
         m.joints.push_back(std::move(joint));
     }
     std::string why;

@@ -354,6 +354,37 @@ constexpr double kFreeMotionLossScale = 3.0;
 /// axis carries their errors (features that slid along a door's edge tilt every frame's fit
 /// the same way), which the refinement discounts. The type and its evidence stay as fitted,
 /// but for the free-motion test at the end (a child of the static body only).
+/// JointFitResult::axis_std and origin_std by the bootstrap of JointFitConfig::hinge_resamples:
+/// each resample draws as many trajectories as there are, with replacement, and refines the
+/// hinge on them from the refined one (`refined`, the starting angles as for it).
+void hinge_spread(const std::vector<detail::KeyTrajectory>& key, const std::vector<double>& angles,
+                  const detail::AxisLine& refined, const JointFitConfig& config,
+                  JointFitResult& result) {
+    std::mt19937_64 rng(config.seed * 0x9e3779b97f4a7c15ull + 7);
+    std::uniform_int_distribution<size_t> pick(0, key.size() - 1);
+    std::vector<detail::KeyTrajectory> sample(key.size());
+    double angle2 = 0.0, offset2 = 0.0;
+    int n = 0;
+    for (int b = 0; b < config.hinge_resamples; ++b) {
+        for (auto& s : sample) s = key[pick(rng)];
+        const detail::RevoluteRefinement r = detail::refine_revolute(
+            sample, angles, refined, config.noise_sigma,
+            config.inlier_threshold / config.noise_sigma, config.max_hinge_observations, false);
+        if (!r.ok) continue;
+        const double c = std::min(1.0, std::abs(r.axis.direction.dot(result.axis)));
+        angle2 += std::pow(std::acos(c), 2);
+        // The distance from the joint's origin to the resample's line.
+        const Eigen::Vector3d u = r.axis.direction.normalized();
+        const Eigen::Vector3d v = result.origin - r.axis.point;
+        offset2 += (v - v.dot(u) * u).squaredNorm();
+        ++n;
+    }
+    // Fewer than half the resamples refined: no spread to report.
+    if (2 * n < config.hinge_resamples) return;
+    result.axis_std = std::sqrt(angle2 / n);
+    result.origin_std = std::sqrt(offset2 / n);
+}
+
 void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& config,
             JointFitResult& result, bool static_parent = true) {
     if (!result.ok || result.type != JointType::Revolute || !config.refine || d.trajs.size() < 3 ||
@@ -378,6 +409,7 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
     set_geometry(result, r.axis.direction, r.axis.point, d, poses, config);
     result.axis_refined = true;
     result.num_off_hinge = r.num_discounted;
+    if (config.hinge_resamples > 0) hinge_spread(d.key, angles, r.axis, config, result);
 
     // The hinge against free motion (Katz 2013's "else disconnected" as a model of its own),
     // for a child of the static body: a body pushed and turned on the table draws smooth arcs
@@ -410,6 +442,7 @@ bool apply_free_motion(JointFitResult& result) {
     result.confidence = result.probabilities[JointType::Disconnected];
     result.axis_refined = false;
     result.num_off_hinge = 0;
+    result.axis_std = result.origin_std = std::numeric_limits<double>::quiet_NaN();
     result.radius = 0.0;
     result.travel = 0.0;
     result.values.assign(result.values.size(), 0.0);
@@ -430,6 +463,7 @@ bool JointFitConfig::is_valid(std::string* why) const {
     if (!(max_radius > 0.0)) return fail("max_radius must be positive [m]");
     if (!(keyframe_motion >= 0.0)) return fail("keyframe_motion must be >= 0 [m]");
     if (max_trailing_hold < 0) return fail("max_trailing_hold must be >= 0 [frames]");
+    if (hinge_resamples < 0) return fail("hinge_resamples must be >= 0");
     if (!(free_motion_min_sigma > 0.0)) return fail("free_motion_min_sigma must be positive [m]");
     if (ransac_iterations < 1) return fail("ransac_iterations must be at least 1");
     if (max_trajectories < 1) return fail("max_trajectories must be at least 1");

@@ -133,6 +133,8 @@ Joint to_model_joint(int parent, int child, const JointFitResult& fit,
     j.confidence = fit.confidence;
     j.probabilities = fit.probabilities;
     j.values = fit.values;
+    j.axis_std = fit.axis_std;
+    j.origin_std = fit.origin_std;
     const int ref = first_valid(T_camera_parent);
     const Pose T =
         ref >= 0 ? T_camera_parent.T_camera_body[static_cast<size_t>(ref)] : Pose::Identity();

@@ -193,6 +193,15 @@ TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
     EXPECT_LT(joint["axis_position_error_m"].get<double>(), 0.01);
     EXPECT_GE(joint["value_frames"].get<int>(), door.truth.num_frames() / 2);
     EXPECT_LT(joint["value_rmse"].get<double>(), 2.0);  // [deg]; the door turns by 63 deg
+    // The hinge's spread: printed, in model.json and beside the errors in eval.json, and the
+    // errors within twice it (JointFit.HingeSpreadMatchesTheErrorUnderNoise checks it on 48).
+    EXPECT_NE(r.cli.out.find("(axis +/- "), std::string::npos) << r.cli.out;
+    const nlohmann::json model = nlohmann::json::parse(test::read_text(r.dir / "model.json"));
+    EXPECT_GT(model["joints"][0]["origin_std"].get<double>(), 0.0);
+    EXPECT_LT(joint["axis_position_error_m"].get<double>(),
+              2.0 * joint["axis_position_std_m"].get<double>());
+    EXPECT_LT(joint["axis_angle_error_deg"].get<double>(),
+              2.0 * joint["axis_std_deg"].get<double>());
 }
 
 // The clustering splits the door (features that slid as it turned edge-on form a cluster of

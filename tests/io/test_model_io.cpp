@@ -45,6 +45,8 @@ KinematicModel door_with_drawer(int frames) {
     door.probabilities[JointType::Prismatic] = 0.1;
     for (int t = 0; t < frames; ++t) door.values.push_back(0.2 + 0.05 * t);
     door.limits = std::array<double, 2>{0.2, 1.0};
+    door.axis_std = 0.004;
+    door.origin_std = 0.006;
     Joint drawer = door;
     drawer.parent = 1;
     drawer.child = 2;
@@ -54,6 +56,7 @@ KinematicModel door_with_drawer(int frames) {
     drawer.values.assign(static_cast<size_t>(frames), 0.01);
     drawer.values[2] = std::nan("");
     drawer.limits.reset();
+    drawer.axis_std = drawer.origin_std = std::nan("");
     m.joints = {door, drawer};
     return m;
 }
@@ -77,6 +80,12 @@ TEST(ModelJson, RoundTripKeepsEverything) {
     const auto j = io::model_to_json(m);
     EXPECT_EQ(j["bodies"][0]["T_camera_body"][0].size(), 16u);
     EXPECT_TRUE(j["joints"][1]["values"][2].is_null());
+    // The hinge's spread where it has one; no key where it is unknown.
+    EXPECT_DOUBLE_EQ(r.joints[0].axis_std, 0.004);
+    EXPECT_DOUBLE_EQ(r.joints[0].origin_std, 0.006);
+    EXPECT_TRUE(std::isnan(r.joints[1].axis_std));
+    EXPECT_FALSE(j["joints"][1].contains("axis_std"));
+    EXPECT_DOUBLE_EQ(j["joints"][0]["origin_std"].get<double>(), 0.006);
 }
 
 TEST(ModelJson, FileErrorsNameTheFileAndProblem) {
@@ -105,6 +114,10 @@ TEST(ModelJson, FileErrorsNameTheFileAndProblem) {
                  "not a rigid transform");
     expect_error("{\"bodies\":[{\"id\":0},{\"id\":1},{\"id\":2}],\"joints\":[{\"parent\":0,\"child\":2,\"type\":\"rigid\",\"axis\":[0,0,1],\"origin\":[0,0,0]},{\"parent\":1,\"child\":2,\"type\":\"rigid\",\"axis\":[0,0,1],\"origin\":[0,0,0]}]}",
                  "more than one parent");
+    expect_error(
+        "{\"bodies\":[{\"id\":0},{\"id\":1}],\"joints\":[{\"parent\":0,\"child\":1,\"type\":"
+        "\"revolute\",\"axis\":[0,0,1],\"origin\":[0,0,0],\"origin_std\":-1}]}",
+        "\"origin_std\" must be a number >= 0");
     EXPECT_THROW(io::read_model_json(tmp / "absent.json"), InputError);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -159,30 +160,89 @@ TEST(JointFit, NoMotionIsRigid) {
     EXPECT_EQ(one.type, JointType::Rigid);
 }
 
+/// A door of 30 features on a 0.5 x 0.7 m patch turned by `span` deg over 60 frames about a
+/// near-vertical axis 2 m away, measured with Kinect-style depth quantisation.
+struct NoisyDoor {
+    const Eigen::Vector3d axis = Eigen::Vector3d(0.05, -1.0, 0.02).normalized(),
+                          point{-0.3, 0.0, 2.0};
+    std::vector<Eigen::Vector3d> features;
+    std::vector<Traj> trajectories;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    NoisyDoor(double span, unsigned seed) {
+        std::mt19937 rng(seed);
+        features = test::patch(point + Eigen::Vector3d(0.05, -0.35, 0.0), {0.5, 0, 0}, {0, 0.7, 0},
+                               30, rng);
+        trajectories = test::kinect_measure(
+            test::apply_motion(features,
+                               revolute_motion(axis, point, test::linspace(0.0, span * kDeg, 60))),
+            rng);
+        for (const auto& f : features) centroid += f;
+        centroid /= static_cast<double>(features.size());
+    }
+};
+
 TEST(JointFit, RevoluteUnderKinectNoiseWithinTargets) {
     // Targets of the project: axis angle error < 2 deg, axis position error < 1 cm for doors
     // opened 30-60 deg at 1.8-2.2 m, 30 features, 60 frames, Kinect-style depth quantisation.
-    const Eigen::Vector3d a = Eigen::Vector3d(0.05, -1.0, 0.02).normalized(), p(-0.3, 0.0, 2.0);
     for (double span : {30.0, 60.0}) {
         for (unsigned seed = 1; seed <= 3; ++seed) {
-            std::mt19937 rng(seed);
-            const auto features = test::patch(p + Eigen::Vector3d(0.05, -0.35, 0.0), {0.5, 0, 0},
-                                              {0, 0.7, 0}, 30, rng);
-            const auto trajs = test::kinect_measure(
-                test::apply_motion(features,
-                                   revolute_motion(a, p, test::linspace(0.0, span * kDeg, 60))),
-                rng);
-            const JointFitResult r = fit_joint(trajs, JointFitConfig{});
+            const NoisyDoor door(span, seed);
+            const Eigen::Vector3d &a = door.axis, &p = door.point;
+            const JointFitResult r = fit_joint(door.trajectories, JointFitConfig{});
             ASSERT_EQ(r.type, JointType::Revolute) << span << " " << seed;
-            Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-            for (const auto& f : features) centroid += f;
-            centroid /= static_cast<double>(features.size());
             EXPECT_LT(test::axis_angle_deg(r.axis, a), 2.0) << span << " " << seed;
-            EXPECT_LT(test::axis_position_error(p, a, r.origin, r.axis, centroid), 0.01)
+            EXPECT_LT(test::axis_position_error(p, a, r.origin, r.axis, door.centroid), 0.01)
                 << span << " " << seed;
             EXPECT_NEAR(r.values.back(), span * kDeg, 2.0 * kDeg);
         }
     }
+}
+
+// The hinge's spread under the bootstrap over its features (JointFitConfig::hinge_resamples)
+// against the actual errors of the same doors under 24 draws of the Kinect noise: the errors
+// are as large as the spread says (their root mean square within a factor 2 of the spread's),
+// and each within twice its own case's spread in at least 20 of the 24 (a calibrated spread of
+// a two-dimensional error holds 98 % within twice its RMS). Without resamples, no spread.
+TEST(JointFit, HingeSpreadMatchesTheErrorUnderNoise) {
+    JointFitConfig config;
+    config.hinge_resamples = 32;
+    for (double span : {30.0, 60.0}) {
+        double angle2 = 0, angle_std2 = 0, pos2 = 0, pos_std2 = 0;
+        int angle_within = 0, pos_within = 0;
+        constexpr int kDraws = 24;
+        for (unsigned seed = 1; seed <= kDraws; ++seed) {
+            const NoisyDoor door(span, 100 + seed);
+            const JointFitResult r = fit_joint(door.trajectories, config);
+            ASSERT_EQ(r.type, JointType::Revolute) << span << " " << seed;
+            ASSERT_TRUE(std::isfinite(r.axis_std) && r.axis_std > 0.0) << span << " " << seed;
+            ASSERT_TRUE(std::isfinite(r.origin_std) && r.origin_std > 0.0) << span << " " << seed;
+            const double angle = test::axis_angle_deg(r.axis, door.axis) * kDeg;
+            const double pos =
+                test::axis_position_error(door.point, door.axis, r.origin, r.axis, door.centroid);
+            angle2 += angle * angle;
+            angle_std2 += r.axis_std * r.axis_std;
+            pos2 += pos * pos;
+            pos_std2 += r.origin_std * r.origin_std;
+            angle_within += angle <= 2.0 * r.axis_std;
+            pos_within += pos <= 2.0 * r.origin_std;
+        }
+        const double angle_ratio = std::sqrt(angle2 / angle_std2);
+        const double pos_ratio = std::sqrt(pos2 / pos_std2);
+        std::printf(
+            "span %.0f deg: error / spread RMS: angle %.2f, position %.2f; within twice "
+            "the spread: angle %d, position %d of %d\n",
+            span, angle_ratio, pos_ratio, angle_within, pos_within, kDraws);
+        EXPECT_GT(angle_ratio, 0.5) << span;
+        EXPECT_LT(angle_ratio, 2.0) << span;
+        EXPECT_GT(pos_ratio, 0.5) << span;
+        EXPECT_LT(pos_ratio, 2.0) << span;
+        EXPECT_GE(angle_within, 20) << span;
+        EXPECT_GE(pos_within, 20) << span;
+    }
+    // A turn of 0.5 rad without resamples: no spread.
+    const JointFitResult none = fit_joint(NoisyDoor(0.5 / kDeg, 1).trajectories, JointFitConfig{});
+    EXPECT_TRUE(std::isnan(none.axis_std));
+    EXPECT_TRUE(std::isnan(none.origin_std));
 }
 
 /// A drawer pulled 25 cm towards the camera (along the depth, where quantisation is worst):

@@ -2,6 +2,7 @@
 // The kinematic model every pipeline returns and model.json stores (see docs/formats.md):
 // bodies with their trajectories and joints between them, in the camera frame of frame 0.
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -45,6 +46,11 @@ struct Joint {
     JointTypeProbabilities probabilities;
     std::vector<double> values;           ///< per frame: [rad] revolute, [m] prismatic
     std::optional<std::array<double, 2>> limits;  ///< [lo, hi] in the units of values
+    /// Revolute: the spread of the axis under a bootstrap over the child's features, angle [rad]
+    /// and position at `origin` [m] (kinematics::JointFitResult::axis_std, origin_std); NaN
+    /// where not estimated.
+    double axis_std = std::numeric_limits<double>::quiet_NaN();
+    double origin_std = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct KinematicModel {

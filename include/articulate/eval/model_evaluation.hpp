@@ -30,6 +30,9 @@ struct JointScore {
     bool type_correct = false;
     double axis_angle_deg;   ///< NaN unless both are revolute or both prismatic
     double axis_position_m;  ///< NaN unless both are revolute
+    /// The estimate's own spread of its axis (Joint::axis_std, origin_std) where it has one, for
+    /// the error to be compared with: angle [deg], position [m].
+    double axis_std_deg, axis_position_std_m;
     ValueError value;        ///< rmse NaN unless both are revolute or both prismatic
     JointScore();
 };

@@ -62,6 +62,12 @@ struct JointFitConfig {
     /// its floor. The simulated and Kinect residuals within 1.5 m are 1-1.5 mm; with a floor of
     /// 1 mm a microwave door at twice the default sensor noise came out free (BENCHMARK.md).
     double free_motion_min_sigma = 0.0015;
+    /// The spread of a refined revolute axis (JointFitResult::axis_std, origin_std): the hinge
+    /// refinement repeated on this many resamples of the child's trajectories, drawn with
+    /// replacement (a bootstrap over features: a feature that slid along an edge, or stuck to a
+    /// shadow, counts as one more draw, where the fit's own covariance would take its hundreds
+    /// of observations as independent). 0: none (the stage benchmarks); the pipeline uses 32.
+    int hinge_resamples = 0;
     uint64_t seed = 1;
 
     bool is_valid(std::string* why = nullptr) const;
@@ -96,6 +102,11 @@ struct JointFitResult {
     /// inlier threshold off the refined hinge (discounted by its robust loss).
     bool axis_refined = false;
     int num_off_hinge = 0;
+    /// Refined revolute with JointFitConfig::hinge_resamples > 0: the root mean square, over the
+    /// resamples, of the angle between their axis and this one [rad], and of the distance from
+    /// `origin` to their axis line [m] (the axis position where the child is). NaN otherwise.
+    double axis_std = std::numeric_limits<double>::quiet_NaN();
+    double origin_std = std::numeric_limits<double>::quiet_NaN();
     /// Revolute to a static parent, once refined: the posterior probability that the child moved
     /// freely rather than on the hinge (BIC of the two over the refinement's observations,
     /// docs/kinematics.md). NaN when not tested. apply_free_motion folds it into the type.

@@ -26,7 +26,13 @@ struct Katz2013Config {
     tracking::SiftKeyframeConfig sift;
     segmentation::GreedyConfig segmentation;
     motion::BodyPosesConfig motion;
-    kinematics::KinematicsConfig kinematics;
+    /// As kinematics::KinematicsConfig, with the bootstrap of each hinge's axis on
+    /// (JointFitConfig::hinge_resamples = 32, about 4 ms per hinge and joint pass: BENCHMARK.md).
+    kinematics::KinematicsConfig kinematics = [] {
+        kinematics::KinematicsConfig k;
+        k.joint.hinge_resamples = 32;
+        return k;
+    }();
     int max_frames = 0;  ///< 0: the whole sequence
     /// Bodies whose pairwise joint is rigid are one body split by noise: merge them and
     /// re-estimate (Katz, Brock 2010 merge bodies connected by rigid joints). At most this many
