@@ -349,14 +349,11 @@ JointFitResult fit(const Data& d, const RigidTrajectory* poses, const JointFitCo
 /// The free-motion test's loss scale in measured noise sigmas: the refinement's 3 sigma.
 constexpr double kFreeMotionLossScale = 3.0;
 
-/// A revolute joint's axis from every trajectory under the hinge constraint
-/// (detail::refine_revolute), started from the fitted axis and joint values: the poses' screw
-/// axis carries their errors (features that slid along a door's edge tilt every frame's fit
-/// the same way), which the refinement discounts. The type and its evidence stay as fitted,
-/// but for the free-motion test at the end (a child of the static body only).
-/// JointFitResult::axis_std and origin_std by the bootstrap of JointFitConfig::hinge_resamples:
-/// each resample draws as many trajectories as there are, with replacement, and refines the
-/// hinge on them from the refined one (`refined`, the starting angles as for it).
+/// JointFitResult::axis_std and origin_std by the bootstrap (Efron 1979) of
+/// JointFitConfig::hinge_resamples: each resample draws as many trajectories as there are,
+/// with replacement, and refines the hinge on them from the refined one (`refined`, the
+/// starting angles as for it). By hand: the resampling is a few lines, and no library listed
+/// for the project offers a bootstrap over a Ceres problem.
 void hinge_spread(const std::vector<detail::KeyTrajectory>& key, const std::vector<double>& angles,
                   const detail::AxisLine& refined, const JointFitConfig& config,
                   JointFitResult& result) {
@@ -385,6 +382,11 @@ void hinge_spread(const std::vector<detail::KeyTrajectory>& key, const std::vect
     result.origin_std = std::sqrt(offset2 / n);
 }
 
+/// A revolute joint's axis from every trajectory under the hinge constraint
+/// (detail::refine_revolute), started from the fitted axis and joint values: the poses' screw
+/// axis carries their errors (features that slid along a door's edge tilt every frame's fit
+/// the same way), which the refinement discounts. The type and its evidence stay as fitted,
+/// but for the free-motion test at the end (a child of the static body only).
 void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& config,
             JointFitResult& result, bool static_parent = true) {
     if (!result.ok || result.type != JointType::Revolute || !config.refine || d.trajs.size() < 3 ||
