@@ -295,6 +295,7 @@ struct Message {
 struct Topic {
     std::string name, datatype;
     Role role = Role::None;
+    bool grey = false;              ///< a mono8 colour topic: one in colour is preferred
     std::vector<Message> messages;  // in time order
 };
 
@@ -305,14 +306,17 @@ bool depth_encoding(const std::string& e) { return e == "16UC1" || e == "mono16"
 
 /// The role of an image message: colour for 8-bit colour or grey, depth for 16-bit millimetres
 /// or float metres (REP 118); a compressed image is colour unless it is compressedDepth.
+/// `grey`: an 8-bit grey image (mono8).
 Role role_of(const std::string& datatype, const std::vector<std::uint8_t>& buf,
-             const std::string& where) {
+             const std::string& where, bool& grey) {
     Reader r(buf, where);
     r.header();
+    grey = false;
     if (datatype == kImageType) {
         r.u32();
         r.u32();
         const std::string enc = r.str();
+        grey = enc == "mono8";
         return colour_encoding(enc) ? Role::Colour : depth_encoding(enc) ? Role::Depth : Role::None;
     }
     const std::string format = r.str();
@@ -566,7 +570,8 @@ private:
         t.name = topic;
         t.datatype = type;
         if (!image && !compressed && !info) return;
-        if (t.messages.empty() && !info) t.role = role_of(type, bytes(m, where(t, 0)), where(t, 0));
+        if (t.messages.empty() && !info)
+            t.role = role_of(type, bytes(m, where(t, 0)), where(t, 0), t.grey);
         t.messages.push_back(std::move(m));
     }
 
@@ -589,11 +594,16 @@ private:
                 return t.name.find("registered") != std::string::npos ||
                        t.name.find("aligned") != std::string::npos;
             };
+            // Depth: a registered topic first; colour: one in colour before a grey one (a depth
+            // or IR visualisation in mono8); then the one with the most messages.
+            const auto preferred = [&](const Topic& t) {
+                return role == Role::Depth ? registered(t) : !t.grey;
+            };
             for (auto& [name, t] : topics_) {
                 if (t.role != role || t.messages.empty()) continue;
-                if (!best || (role == Role::Depth && registered(t) != registered(*best)
-                                  ? registered(t)
-                                  : t.messages.size() > best->messages.size()))
+                if (!best ||
+                    (preferred(t) != preferred(*best) ? preferred(t)
+                                                      : t.messages.size() > best->messages.size()))
                     best = &t;
             }
             return best;

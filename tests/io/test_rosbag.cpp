@@ -2,12 +2,13 @@
 // rosbag_storage (bag_writer.cpp), the real truncated bags of ../shared/data/rosbag, and
 // `articulate info` / `articulate run` on a bag made from a simulated sequence (the same model
 // as from the sequence folder).
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -272,6 +273,23 @@ TEST(Rosbag, DepthPairingAndTopicChoice) {
     EXPECT_FALSE(rgb_only->has_depth());
     EXPECT_EQ(rgb_only->details().at(1).second, "none");
     EXPECT_EQ(rgb_only->details().at(2).second, "none (default intrinsics)");
+
+    // A colour topic wins over a grey one (a depth or IR visualisation in mono8) with more
+    // messages; among grey ones alone, the one with the most.
+    std::vector<BagMessage> views;
+    for (int t = 0; t < 3; ++t) {
+        cv::Mat grey(kH, kW, CV_8UC1, cv::Scalar(40 * t));
+        views.push_back(image("/viz/depth", 1.0 + t / 30.0, grey, "mono8"));
+        if (t < 2) views.push_back(image("/viz/colour", 1.0 + t / 30.0, random_colour(t), "bgr8"));
+    }
+    test::write_bag(dir / "views.bag", views);
+    EXPECT_EQ(io::open_rosbag(dir / "views.bag")->details().at(0).second,
+              "/viz/colour (sensor_msgs/Image)");
+    views.erase(std::remove_if(views.begin(), views.end(),
+                               [](const BagMessage& m) { return m.encoding == "bgr8"; }),
+                views.end());
+    test::write_bag(dir / "grey.bag", views);
+    EXPECT_EQ(io::open_rosbag(dir / "grey.bag")->num_frames(), 3);
 }
 
 // Bad input: a clear message naming the file (and the topic and message where one is at
@@ -391,11 +409,12 @@ TEST(Rosbag, RealTruncatedBagsAreReadRecordByRecord) {
               std::string::npos)
         << r5.out;
     EXPECT_NE(r5.out.find("frames_read:         1"), std::string::npos) << r5.out;
-    const auto r3 = info("videos_rb3.bag", "original_color");
+    const auto r3 = info("videos_rb3.bag", "");  // original_color: colour before the grey ones
     EXPECT_EQ(r3.exit_code, 0) << r3.err;
     EXPECT_NE(r3.out.find("(9 messages; the last record is cut off)"), std::string::npos) << r3.out;
     EXPECT_NE(r3.out.find("frames_read:         1"), std::string::npos) << r3.out;
     EXPECT_NE(r3.out.find("width:               640"), std::string::npos) << r3.out;
+    EXPECT_NE(r3.out.find("colour_topic:        original_color"), std::string::npos) << r3.out;
     auto src = io::open_rosbag(bags / "videos_rb3.bag", {"original_color", ""});
     const auto f = src->next();
     ASSERT_TRUE(f.has_value());
