@@ -59,33 +59,6 @@ std::unique_ptr<FrameSource> open_rosbag(const fs::path& file, const BagTopics&)
 
 namespace {
 
-/// The index position in the bag's file header record (format 2.0: after the magic line, a
-/// record header of uint32-length-prefixed "name=value" fields, index_pos a uint64), or
-/// nullopt when the header cannot be read. rosbag_storage reports a bag cut short after its
-/// header was rewritten (index_pos past the end) only as a failed read; this tells the two apart.
-std::optional<std::uint64_t> index_position(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    in.seekg(13);
-    std::uint32_t header_len = 0;
-    if (!in.read(reinterpret_cast<char*>(&header_len), 4) || header_len > 4096) return std::nullopt;
-    std::string header(header_len, '\0');
-    if (!in.read(header.data(), header_len)) return std::nullopt;
-    for (size_t at = 0; at + 4 <= header.size();) {
-        std::uint32_t n = 0;
-        std::memcpy(&n, header.data() + at, 4);
-        at += 4;
-        if (n > header.size() - at) return std::nullopt;
-        const std::string field = header.substr(at, n);
-        at += n;
-        if (field.rfind("index_pos=", 0) == 0 && field.size() == 10 + 8) {
-            std::uint64_t pos = 0;
-            std::memcpy(&pos, field.data() + 10, 8);
-            return pos;
-        }
-    }
-    return std::nullopt;
-}
-
 /// One message of a bag read record by record: its connection's topic and type, record time,
 /// and where its bytes lie in the file.
 struct RawMessage {
@@ -120,6 +93,24 @@ T field_value(const std::map<std::string, std::string>& f, const std::string& na
         throw std::out_of_range("a record without its " + name + " field");
     std::memcpy(&v, it->second.data(), sizeof v);
     return v;
+}
+
+/// The index position in the bag's file header record (format 2.0: after the magic line, a
+/// record header of "name=value" fields, index_pos a uint64), or nullopt when the header cannot
+/// be read. rosbag_storage reports a bag cut short after its header was rewritten (index_pos
+/// past the end) only as a failed read; this tells the two apart.
+std::optional<std::uint64_t> index_position(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    in.seekg(13);
+    std::uint32_t header_len = 0;
+    if (!in.read(reinterpret_cast<char*>(&header_len), 4) || header_len > 4096) return std::nullopt;
+    std::string header(header_len, '\0');
+    if (!in.read(header.data(), header_len)) return std::nullopt;
+    try {
+        return field_value<std::uint64_t>(header_fields(header), "index_pos");
+    } catch (const std::out_of_range&) {
+        return std::nullopt;
+    }
 }
 
 /// The messages of a bag without an index, read record by record (the format 2.0 layout: the
@@ -551,12 +542,13 @@ private:
     }
 
     Decoded read(const Message& m, Role role, const Topic& t, size_t i) const {
+        const std::string at = where(t, i);
         try {
-            return decode(t.datatype, bytes(m, where(t, i)), role, where(t, i));
+            return decode(t.datatype, bytes(m, at), role, at);
         } catch (const rosbag::BagException& e) {
-            throw InputError(where(t, i), std::string("cannot read: ") + e.what());
+            throw InputError(at, std::string("cannot read: ") + e.what());
         } catch (const std::out_of_range& e) {
-            throw InputError(where(t, i), e.what());
+            throw InputError(at, e.what());
         }
     }
 

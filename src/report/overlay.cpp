@@ -261,9 +261,7 @@ int write_overlays(io::FrameSource& source, const FeatureTracks& tracks,
                    const std::vector<int>& labels, const KinematicModel& model,
                    const std::filesystem::path& dir, const OverlayConfig& config,
                    const ProgressCallback& progress) {
-    std::string why;
-    if (!config.is_valid(&why)) throw std::invalid_argument("OverlayConfig: " + why);
-    OverlayOutputs outputs;
+    OverlayOutputs outputs;  // write_overlay_outputs checks config
     outputs.images_dir = dir;
     outputs.every = config.every;
     return write_overlay_outputs(source, tracks, labels, model, outputs, config, progress).images;
