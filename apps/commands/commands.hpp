@@ -40,6 +40,7 @@ struct RunOptions {
     bool no_free_motion_test = false;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;
+    std::optional<double> min_cluster_fraction;  ///< smallest cluster as a share of the features
     std::optional<int> smoothing_half_window;
     std::optional<double> max_violation_fraction;
 };
@@ -86,6 +87,7 @@ struct EvalOptions {
     std::optional<double> epsilon;  ///< separation: clustering threshold [m] (default 0.02)
     std::optional<double> epsilon_reference_depth;  ///< separation: depth-scaled threshold [m]
     bool keep = false;         ///< suite: keep the rendered sequences
+    std::optional<double> min_cluster_fraction;  ///< suite: the pipeline's cluster share limit
 };
 int run_eval(const EvalOptions& options);
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "articulate/core/error.hpp"
 #include "articulate/eval/model_evaluation.hpp"
@@ -63,6 +64,7 @@ int run_separation(const EvalOptions& o) {
     if (o.epsilon) config.greedy.epsilon_motion = *o.epsilon;
     if (o.epsilon_reference_depth)
         config.greedy.epsilon_reference_depth = *o.epsilon_reference_depth;
+    if (o.min_cluster_fraction) config.greedy.min_cluster_fraction = *o.min_cluster_fraction;
     if (std::string why; !config.is_valid(&why)) throw InputError("", "invalid option: " + why);
     const auto start = std::chrono::steady_clock::now();
     const eval::SeparationResult r =
@@ -111,6 +113,10 @@ int run_named_suite(const EvalOptions& o) {
                      : fs::path(o.work_dir);
     options.keep_sequences = o.keep;
     options.mask_frames = o.mask_frames;
+    if (o.min_cluster_fraction)
+        options.pipeline.segmentation.min_cluster_fraction = *o.min_cluster_fraction;
+    if (std::string why; !options.pipeline.is_valid(&why))
+        throw InputError("--min-cluster-fraction", why);
     fs::create_directories(options.work_dir);
     int index = 0;
     const eval::CaseRunner runner = [&](const eval::SuiteCase& c) {
@@ -127,7 +133,17 @@ int run_named_suite(const EvalOptions& o) {
         std::error_code ec;
         fs::remove_all(options.work_dir, ec);
     }
-    write_outputs(o, eval::to_markdown(result), eval::to_json(result));
+    // A non-default pipeline is said in both outputs, so that no table of it passes for the
+    // default's.
+    std::string markdown = eval::to_markdown(result);
+    nlohmann::json json = eval::to_json(result);
+    if (o.min_cluster_fraction) {
+        std::ostringstream note;
+        note << "Pipeline with --min-cluster-fraction " << *o.min_cluster_fraction << "\n\n";
+        markdown = note.str() + markdown;
+        json["min_cluster_fraction"] = *o.min_cluster_fraction;
+    }
+    write_outputs(o, markdown, json);
     std::cerr << "[eval] " << result.cases.size() << " cases, " << result.failures
               << " could not run, " << result.seconds << " s\n";
     return result.failures > 0 ? 1 : 0;

@@ -51,6 +51,7 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.no_free_motion_test) c.kinematics.joint.test_free_motion = false;
     if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
     if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
+    if (o.min_cluster_fraction) c.segmentation.min_cluster_fraction = *o.min_cluster_fraction;
     if (o.smoothing_half_window) c.segmentation.smoothing_half_window = *o.smoothing_half_window;
     if (o.max_violation_fraction)
         c.segmentation.max_violation_fraction = *o.max_violation_fraction;
@@ -85,6 +86,10 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
     if (r.num_moved_to_static > 0)
         out << "; " << r.num_moved_to_static
             << " features given back to the static body, which explains them as well";
+    if (r.num_small_bodies_dropped > 0)
+        out << "; " << r.num_small_bodies_dropped
+            << (r.num_small_bodies_dropped == 1 ? " body" : " bodies")
+            << " dropped with too few features left";
     if (r.num_joint_outliers > 0)
         out << "; " << r.num_joint_outliers
             << " features left out as their body's joint did not explain them";

@@ -215,6 +215,26 @@ bool explains_better(const kinematics::JointSupportResult& after,
 
 }  // namespace
 
+int drop_small_bodies(int min_features, int& num_bodies, std::vector<int>& labels) {
+    std::vector<int> count(static_cast<size_t>(num_bodies), 0);
+    for (int l : labels)
+        if (l >= 0) ++count[static_cast<size_t>(l)];
+    std::vector<int> new_label(static_cast<size_t>(num_bodies), -1);
+    int next = 0, dropped = 0;
+    for (int b = 0; b < num_bodies; ++b) {
+        if (b > 0 && count[static_cast<size_t>(b)] < min_features) {
+            ++dropped;
+            continue;
+        }
+        new_label[static_cast<size_t>(b)] = next++;
+    }
+    if (dropped == 0) return 0;
+    for (int& l : labels)
+        if (l >= 0) l = new_label[static_cast<size_t>(l)];
+    num_bodies = next;
+    return dropped;
+}
+
 std::string to_string(Katz2013Config::Tracker tracker) {
     return tracker == Katz2013Config::Tracker::Sift ? "sift" : "klt";
 }
@@ -320,6 +340,15 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
             result.labels = std::move(a.labels);
             result.num_pose_outliers += a.num_dropped;
             result.num_moved_to_static += a.num_to_static;
+            poses = motion::estimate_body_poses(result.tracks, result.labels, num_bodies,
+                                                config.motion);
+        }
+        // A body those passes left below the clustering's size limit is dropped: one of two
+        // features (a small cluster of slipping edge features) would still get a pose and a
+        // joint of full confidence.
+        if (const int dropped = drop_small_bodies(config.segmentation.min_cluster_size, num_bodies,
+                                                  result.labels)) {
+            result.num_small_bodies_dropped += dropped;
             poses = motion::estimate_body_poses(result.tracks, result.labels, num_bodies,
                                                 config.motion);
         }

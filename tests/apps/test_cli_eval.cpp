@@ -109,6 +109,15 @@ TEST(CliEval, BadInputExitsTwoAndNamesTheFile) {
     r = test::run_cli({"eval", "--suite", "nonsense"});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find("unknown suite"), std::string::npos) << r.err;
+    // A cluster share out of [0, 1) is refused before any case runs or any file is written.
+    for (const char* suite : {"quick", "separation"}) {
+        r = test::run_cli({"eval", "--suite", suite, "--min-cluster-fraction", "1.5", "--json",
+                           (dir / "suite.json").string()});
+        EXPECT_EQ(r.exit_code, 2) << suite;
+        EXPECT_NE(r.err.find("min_cluster_fraction must be in [0, 1)"), std::string::npos)
+            << suite << ": " << r.err;
+        EXPECT_FALSE(fs::exists(dir / "suite.json")) << suite;
+    }
     // A malformed tracks.csv in a run folder is bad input too.
     fs::create_directories(dir / "run");
     fs::create_directories(dir / "seq");
@@ -153,6 +162,23 @@ TEST(CliEval, SeparationStudyDefaultSeparatesAfterOneCentimetre) {
     const auto bad = test::run_cli({"eval", "--suite", "separation", "--epsilon", "-0.01"});
     EXPECT_EQ(bad.exit_code, 2);
     EXPECT_NE(bad.err.find("epsilon_motion"), std::string::npos) << bad.err;
+}
+
+// A suite run with another cluster share says so in its markdown and its JSON; the default
+// run says nothing of it.
+TEST(CliEval, SuiteWithAnotherClusterShareSaysSo) {
+    test::TempDir dir;  // no data folder: the logs case cannot run, the outputs are written
+    const auto r =
+        test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
+                       "--min-cluster-fraction", "0.01", "--json", (dir / "s.json").string()});
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(r.out.rfind("Pipeline with --min-cluster-fraction 0.01\n", 0), 0u) << r.out;
+    EXPECT_EQ(nlohmann::json::parse(test::read_text(dir / "s.json"))["min_cluster_fraction"], 0.01);
+    const auto d = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
+                                  "--json", (dir / "d.json").string()});
+    EXPECT_EQ(d.out.find("min-cluster-fraction"), std::string::npos) << d.out;
+    EXPECT_FALSE(
+        nlohmann::json::parse(test::read_text(dir / "d.json")).contains("min_cluster_fraction"));
 }
 
 }  // namespace

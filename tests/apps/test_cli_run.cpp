@@ -387,6 +387,44 @@ TEST(CliRun, BookCoverHingesOnTheSlidBook) {
     expect_hinge_within(simulated("book", 4), "book cover (seed 4)", 3.0, 0.01, 2);
 }
 
+// The book at seed 1: the cover's longest features cluster as 11 of the scene's 513 usable
+// ones, under the default 3 % (16), and it is dropped: the default run has no hinge. With
+// --min-cluster-fraction 0.01 the cover is a body and its hinge meets the target (measured
+// 1.45 deg, 4.9 mm); two clusters of two features each that the checks against the poses leave
+// behind are dropped, so no moving body in the model has fewer than --min-cluster-size (5).
+TEST(CliRun, SmallerClusterShareFindsTheBookCover) {
+    Scene& book = simulated("book");
+    const auto hinge_of = [](const nlohmann::json& j) {
+        for (const auto& joint : j["joints"])
+            if (joint["true_type"] == "revolute") return joint;
+        return nlohmann::json();
+    };
+    const nlohmann::json by_default = hinge_of(eval_default_run(book));
+    ASSERT_FALSE(by_default.is_null());
+    EXPECT_TRUE(by_default["estimated_type"].is_null()) << by_default.dump();
+
+    const fs::path out = book.dir / "cluster_share";
+    const auto r = run_cli({"run", book.seq.string(), "--out", out.string(), "--overlay-every", "0",
+                            "--min-cluster-fraction", "0.01"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("dropped with too few features left"), std::string::npos) << r.out;
+    const KinematicModel m = io::read_model_json(out / "model.json");
+    for (const Body& b : m.bodies)
+        if (b.id > 0) {
+            EXPECT_GE(b.num_features, 5) << "body " << b.id;
+        }
+    const nlohmann::json hinge = hinge_of(eval_run(out, book.seq));
+    ASSERT_EQ(hinge["estimated_type"], "revolute") << hinge.dump();
+    EXPECT_LT(hinge["axis_angle_error_deg"].get<double>(), 2.0);
+    EXPECT_LT(hinge["axis_position_error_m"].get<double>(), 0.01);
+
+    const auto bad = run_cli({"run", book.seq.string(), "--out", (book.dir / "bad").string(),
+                              "--min-cluster-fraction", "1.5"});
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.err.find("min_cluster_fraction must be in [0, 1)"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(book.dir / "bad"));
+}
+
 TEST(CliRun, SiftModeRunsThroughAnOccludingArm) {
     Scene& box = simulated("box_occluded");
     TempDir out;

@@ -160,3 +160,24 @@ TEST(Katz2013, SiftTrackerFindsTheSameJoint) {
     EXPECT_GT(std::abs(board->axis.normalized().x()), std::cos(2.0 * M_PI / 180.0));
     EXPECT_GT(r.tracking.keyframes, 5);
 }
+
+// The oracle is a count by hand: bodies 1 (2 features) and 4 (4) are below 5 and go, 2 and 3
+// (exactly 5) stay and become 1 and 2; the static body stays 0 however few features it has;
+// unlabelled features stay unlabelled.
+TEST(Katz2013, BodiesLeftBelowTheClusterSizeAreDropped) {
+    std::vector<int> labels{0, 0, 1, 1, 2, 2, 2, 2, 2, -1, 3, 3, 3, 3, 3, 4, 4, 4, 4};
+    int num_bodies = 5;
+    EXPECT_EQ(pipeline::drop_small_bodies(5, num_bodies, labels), 2);
+    EXPECT_EQ(num_bodies, 3);
+    EXPECT_EQ(labels,
+              (std::vector<int>{0, 0, -1, -1, 1, 1, 1, 1, 1, -1, 2, 2, 2, 2, 2, -1, -1, -1, -1}));
+    // Nothing to drop: labels and count as they were.
+    const std::vector<int> before = labels;
+    EXPECT_EQ(pipeline::drop_small_bodies(5, num_bodies, labels), 0);
+    EXPECT_EQ(num_bodies, 3);
+    EXPECT_EQ(labels, before);
+    // Every moving body too small: the static body alone is left.
+    EXPECT_EQ(pipeline::drop_small_bodies(6, num_bodies, labels), 2);
+    EXPECT_EQ(num_bodies, 1);
+    for (int l : labels) EXPECT_LE(l, 0);
+}

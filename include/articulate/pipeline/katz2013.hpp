@@ -85,6 +85,9 @@ struct PipelineResult {
     int num_pose_outliers = 0;
     /// Features of moving bodies moved to the static body, which explains them as well.
     int num_moved_to_static = 0;
+    /// Moving bodies dropped (their features unlabelled) because those passes left them with
+    /// fewer than segmentation::GreedyConfig::min_cluster_size features.
+    int num_small_bodies_dropped = 0;
     /// Features unlabelled (-1) because their body's joint did not explain them
     /// (Katz2013Config::joint_check).
     int num_joint_outliers = 0;
@@ -101,6 +104,13 @@ struct PipelineResult {
 /// (the method needs 3-D points); an empty or motionless sequence is a valid result.
 PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& config,
                             ProgressCallback progress = {});
+
+/// Unlabels (-1) the features of every moving body (label >= 1) left with fewer than
+/// `min_features` of them and renumbers the rest 1..B'-1 in their order; body 0 stays. Returns
+/// how many bodies went and updates `num_bodies`. The pipeline applies it after the outlier
+/// passes of motion::assign_features with the clustering's min_cluster_size: a remnant below
+/// the size the clustering trusts is no body, and two features leave its pose undetermined.
+int drop_small_bodies(int min_features, int& num_bodies, std::vector<int>& labels);
 
 /// "klt" / "sift"
 std::string to_string(Katz2013Config::Tracker tracker);
