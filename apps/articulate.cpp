@@ -113,7 +113,7 @@ void add_run(CLI::App& app, Action& action) {
                     "smallest cluster kept as a body (default 5)");
     cmd->add_option("--min-cluster-fraction", opts->min_cluster_fraction,
                     "smallest cluster kept as a body, as a share of the features seen in "
-                    "enough frames (default 0.03; lower finds small parts in a richly textured "
+                    "enough frames (default 0.02; lower finds small parts in a richly textured "
                     "scene, and more spurious bodies)");
     cmd->add_option("--smoothing", opts->smoothing_half_window,
                     "smooth 3-D points over +-n frames (local line) before clustering "
@@ -186,7 +186,7 @@ void add_eval(CLI::App& app, Action& action) {
     cmd->add_flag("--keep", opts->keep, "suite: keep the rendered sequences in --work");
     cmd->add_option("--min-cluster-fraction", opts->min_cluster_fraction,
                     "suite: the pipeline's smallest cluster as a share of the features "
-                    "(default 0.03, as run's)");
+                    "(default 0.02, as run's)");
     cmd->callback([&action, opts] { action = [opts] { return run_eval(*opts); }; });
 }
 

@@ -358,9 +358,9 @@ Eigen::Vector3d travel_direction(const KinematicModel& truth, int b) {
 
 // The truck pushed along the table (a free body in the truth) and the book slid before its
 // cover opens: each is found as a moving body that slides along the true direction of travel
-// (a straight push is a prismatic joint to the data). Their wheels, and the cover at this
-// seed, are not separated yet (BENCHMARK.md: the wheels' dark faces give 4-8 tracks, fewer
-// than a body needs; the cover's features are lost as it turns edge-on).
+// (a straight push is a prismatic joint to the data). The truck's wheels are not separated yet
+// (BENCHMARK.md: their dark faces give 4-8 tracks, fewer than a body needs); the book's cover
+// is a small body of its own (ClusterShareDecidesWhetherTheBookCoverIsABody).
 TEST(CliRun, PushedTruckAndSlidBookMoveAlongTheirTrueDirection) {
     for (const char* name : {"truck", "book"}) {
         Scene& scene = simulated(name);
@@ -381,39 +381,51 @@ TEST(CliRun, PushedTruckAndSlidBookMoveAlongTheirTrueDirection) {
 // few near the hinge are tracked to the end. The fit used to take only the trajectories seen at
 // least half as long as the longest (two of the cover's 20) and hung the cover from the table
 // (joint 1-2 missing); with the third longest as the reference the cover hinges on the slid
-// book. Stated bounds, not the target: measured 2.1 deg, 7.1 mm (seed 3: 2.6 deg, 10 mm;
-// seed 5: 0.86 deg, 2.0 mm; seeds 1 and 2 still find no cover).
+// book. Stated bounds, not the target: measured 2.1 deg, 7.1 mm (seed 3: 2.6 deg, 4.6 mm;
+// seed 5: 0.86 deg, 2.0 mm; seed 1: 2.4 deg, 2.5 mm since the 2 % cluster share; seed 2 still
+// finds no cover).
 TEST(CliRun, BookCoverHingesOnTheSlidBook) {
     expect_hinge_within(simulated("book", 4), "book cover (seed 4)", 3.0, 0.01, 2);
 }
 
 // The book at seed 1: the cover's longest features cluster as 11 of the scene's 513 usable
-// ones, under the default 3 % (16), and it is dropped: the default run has no hinge. With
-// --min-cluster-fraction 0.01 the cover is a body and its hinge meets the target (measured
-// 1.45 deg, 4.9 mm); two clusters of two features each that the checks against the poses leave
-// behind are dropped, so no moving body in the model has fewer than --min-cluster-size (5).
-TEST(CliRun, SmallerClusterShareFindsTheBookCover) {
+// ones. The cluster share before (3 %: 16) dropped it and the run had no hinge; the default 2 %
+// (11) keeps it, and the hinge is found (stated bounds, not the target: measured 2.40 deg,
+// 2.5 mm); --min-cluster-fraction 0.01 meets the target (measured 1.45 deg, 4.9 mm), and the
+// two clusters of two features each that the checks against the poses leave there are dropped:
+// no moving body in the model has fewer than --min-cluster-size (5) features.
+TEST(CliRun, ClusterShareDecidesWhetherTheBookCoverIsABody) {
     Scene& book = simulated("book");
     const auto hinge_of = [](const nlohmann::json& j) {
         for (const auto& joint : j["joints"])
             if (joint["true_type"] == "revolute") return joint;
         return nlohmann::json();
     };
-    const nlohmann::json by_default = hinge_of(eval_default_run(book));
-    ASSERT_FALSE(by_default.is_null());
-    EXPECT_TRUE(by_default["estimated_type"].is_null()) << by_default.dump();
+    const auto run_with = [&](const char* share) {
+        const fs::path out = book.dir / ("cluster_share_" + std::string(share));
+        const auto r = run_cli({"run", book.seq.string(), "--out", out.string(), "--overlay-every",
+                                "0", "--min-cluster-fraction", share});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return std::pair{r, out};
+    };
+    const auto [before, before_dir] = run_with("0.03");
+    const nlohmann::json none = hinge_of(eval_run(before_dir, book.seq));
+    ASSERT_FALSE(none.is_null());
+    EXPECT_TRUE(none["estimated_type"].is_null()) << none.dump();
 
-    const fs::path out = book.dir / "cluster_share";
-    const auto r = run_cli({"run", book.seq.string(), "--out", out.string(), "--overlay-every", "0",
-                            "--min-cluster-fraction", "0.01"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.out.find("dropped with too few features left"), std::string::npos) << r.out;
-    const KinematicModel m = io::read_model_json(out / "model.json");
+    const nlohmann::json by_default = hinge_of(eval_default_run(book));
+    ASSERT_EQ(by_default["estimated_type"], "revolute") << by_default.dump();
+    EXPECT_LT(by_default["axis_angle_error_deg"].get<double>(), 3.0);
+    EXPECT_LT(by_default["axis_position_error_m"].get<double>(), 0.01);
+
+    const auto [low, low_dir] = run_with("0.01");
+    EXPECT_NE(low.out.find("dropped with too few features left"), std::string::npos) << low.out;
+    const KinematicModel m = io::read_model_json(low_dir / "model.json");
     for (const Body& b : m.bodies)
         if (b.id > 0) {
             EXPECT_GE(b.num_features, 5) << "body " << b.id;
         }
-    const nlohmann::json hinge = hinge_of(eval_run(out, book.seq));
+    const nlohmann::json hinge = hinge_of(eval_run(low_dir, book.seq));
     ASSERT_EQ(hinge["estimated_type"], "revolute") << hinge.dump();
     EXPECT_LT(hinge["axis_angle_error_deg"].get<double>(), 2.0);
     EXPECT_LT(hinge["axis_position_error_m"].get<double>(), 0.01);

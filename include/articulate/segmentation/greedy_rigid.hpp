@@ -26,8 +26,11 @@ struct GreedyConfig {
     int min_cluster_size = 5;        ///< smaller clusters are dropped (label -1)
     /// ... and so are clusters with fewer than this share of the usable features: with
     /// Kinect noise, groups of badly tracked features (slipping at depth edges) form small
-    /// clusters that are not bodies.
-    double min_cluster_fraction = 0.03;
+    /// clusters that are not bodies. The share is of the whole scene, so it also drops a small
+    /// part in a richly textured one; 2 % against the 3 % before: over the simulated suite
+    /// PartNet joint types 8 -> 10 of 21 and the book's cover at seed 1 (11 of 513 features),
+    /// for two more unmatched bodies over 101 cases; 1 % gave 25 more (BENCHMARK.md).
+    double min_cluster_fraction = 0.02;
     /// A pair seen together in fewer frames says nothing about rigidity: it neither joins nor
     /// separates two features.
     int min_covisible_frames = 5;
