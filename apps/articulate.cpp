@@ -111,6 +111,9 @@ void add_run(CLI::App& app, Action& action) {
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,
                     "smallest cluster kept as a body (default 5)");
+    cmd->add_option("--klt-window", opts->klt_window,
+                    "Lucas-Kanade window [px] (default 9; OpenCV's default 21 drags windows "
+                    "along depth edges)");
     cmd->add_option("--min-cluster-fraction", opts->min_cluster_fraction,
                     "smallest cluster kept as a body, as a share of the features seen in "
                     "enough frames (default 0.02; lower finds small parts in a richly textured "
@@ -187,6 +190,8 @@ void add_eval(CLI::App& app, Action& action) {
     cmd->add_option("--min-cluster-fraction", opts->min_cluster_fraction,
                     "suite: the pipeline's smallest cluster as a share of the features "
                     "(default 0.02, as run's)");
+    cmd->add_option("--klt-window", opts->klt_window,
+                    "suite: the pipeline's Lucas-Kanade window [px] (default 9, as run's)");
     cmd->callback([&action, opts] { action = [opts] { return run_eval(*opts); }; });
 }
 

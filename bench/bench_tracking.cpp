@@ -28,10 +28,12 @@ std::vector<RgbdFrame> frames(int count) {
     return out;
 }
 
+// Arguments: features, Lucas-Kanade window [px] (the default 9, and OpenCV's 21 to compare).
 void BM_KltPerFrame(benchmark::State& state) {
     const auto seq = frames(32);
     tracking::KltConfig cfg;
     cfg.max_features = static_cast<int>(state.range(0));
+    cfg.window_size = static_cast<int>(state.range(1));
     for (auto _ : state) {
         state.PauseTiming();
         tracking::KltTracker tracker(PinholeCamera{}, cfg);
@@ -41,7 +43,12 @@ void BM_KltPerFrame(benchmark::State& state) {
     }
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(seq.size() - 1));
 }
-BENCHMARK(BM_KltPerFrame)->Arg(300)->Arg(400)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KltPerFrame)
+    ->Args({300, 9})
+    ->Args({400, 9})
+    ->Args({300, 21})
+    ->Args({400, 21})
+    ->Unit(benchmark::kMillisecond);
 
 // Every frame a keyframe: the cost of one SIFT keyframe (plus the Lucas-Kanade step).
 void BM_SiftKeyframe(benchmark::State& state) {

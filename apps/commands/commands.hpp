@@ -41,6 +41,7 @@ struct RunOptions {
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;
     std::optional<double> min_cluster_fraction;  ///< smallest cluster as a share of the features
+    std::optional<int> klt_window;               ///< [px] Lucas-Kanade window
     std::optional<int> smoothing_half_window;
     std::optional<double> max_violation_fraction;
 };
@@ -88,6 +89,7 @@ struct EvalOptions {
     std::optional<double> epsilon_reference_depth;  ///< separation: depth-scaled threshold [m]
     bool keep = false;         ///< suite: keep the rendered sequences
     std::optional<double> min_cluster_fraction;  ///< suite: the pipeline's cluster share limit
+    std::optional<int> klt_window;               ///< suite: the pipeline's Lucas-Kanade window
 };
 int run_eval(const EvalOptions& options);
 

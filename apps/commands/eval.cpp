@@ -115,8 +115,10 @@ int run_named_suite(const EvalOptions& o) {
     options.mask_frames = o.mask_frames;
     if (o.min_cluster_fraction)
         options.pipeline.segmentation.min_cluster_fraction = *o.min_cluster_fraction;
+    if (o.klt_window)
+        options.pipeline.klt.window_size = options.pipeline.sift.klt.window_size = *o.klt_window;
     if (std::string why; !options.pipeline.is_valid(&why))
-        throw InputError("--min-cluster-fraction", why);
+        throw InputError("", "invalid option: " + why);
     fs::create_directories(options.work_dir);
     int index = 0;
     const eval::CaseRunner runner = [&](const eval::SuiteCase& c) {
@@ -137,12 +139,16 @@ int run_named_suite(const EvalOptions& o) {
     // default's.
     std::string markdown = eval::to_markdown(result);
     nlohmann::json json = eval::to_json(result);
+    std::ostringstream note;
     if (o.min_cluster_fraction) {
-        std::ostringstream note;
         note << "Pipeline with --min-cluster-fraction " << *o.min_cluster_fraction << "\n\n";
-        markdown = note.str() + markdown;
         json["min_cluster_fraction"] = *o.min_cluster_fraction;
     }
+    if (o.klt_window) {
+        note << "Pipeline with --klt-window " << *o.klt_window << "\n\n";
+        json["klt_window"] = *o.klt_window;
+    }
+    markdown = note.str() + markdown;
     write_outputs(o, markdown, json);
     std::cerr << "[eval] " << result.cases.size() << " cases, " << result.failures
               << " could not run, " << result.seconds << " s\n";

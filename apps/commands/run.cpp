@@ -52,6 +52,7 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
     if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
     if (o.min_cluster_fraction) c.segmentation.min_cluster_fraction = *o.min_cluster_fraction;
+    if (o.klt_window) c.klt.window_size = c.sift.klt.window_size = *o.klt_window;
     if (o.smoothing_half_window) c.segmentation.smoothing_half_window = *o.smoothing_half_window;
     if (o.max_violation_fraction)
         c.segmentation.max_violation_fraction = *o.max_violation_fraction;
@@ -100,6 +101,8 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
     if (r.num_free_motion > 0)
         out << "; " << r.num_free_motion << (r.num_free_motion == 1 ? " body" : " bodies")
             << " moved freely rather than on a hinge (typed disconnected)";
+    if (r.num_rehung > 0)
+        out << "; " << r.num_rehung << " of them hung from another moving body instead";
     out << "\n";
     out << "bodies: " << r.model.bodies.size() << "\n";
     for (const Body& b : r.model.bodies)

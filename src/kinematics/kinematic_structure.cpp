@@ -248,9 +248,14 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
     };
     std::vector<double> weight(static_cast<size_t>(B * B),
                                -std::numeric_limits<double>::infinity());
+    const auto free_pair = [&](int a, int b) {
+        return std::find_if(config.free_pairs.begin(), config.free_pairs.end(), [&](const auto& p) {
+                   return (p.first == a && p.second == b) || (p.first == b && p.second == a);
+               }) != config.free_pairs.end();
+    };
     for (int a = 0; a < B; ++a)
         for (int b = a + 1; b < B; ++b)
-            if (usable(a) && usable(b))
+            if (usable(a) && usable(b) && !free_pair(a, b))
                 weight[static_cast<size_t>(a * B + b)] = weight[static_cast<size_t>(b * B + a)] =
                     connected_weight(fit_pair(a, b));
 

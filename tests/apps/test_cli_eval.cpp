@@ -118,6 +118,11 @@ TEST(CliEval, BadInputExitsTwoAndNamesTheFile) {
             << suite << ": " << r.err;
         EXPECT_FALSE(fs::exists(dir / "suite.json")) << suite;
     }
+    r = test::run_cli(
+        {"eval", "--suite", "quick", "--klt-window", "3", "--json", (dir / "suite.json").string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("window_size must be >= 5"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "suite.json"));
     // A malformed tracks.csv in a run folder is bad input too.
     fs::create_directories(dir / "run");
     fs::create_directories(dir / "seq");

@@ -289,5 +289,42 @@ TEST(KinematicStructure, OverlappingParallelDrawersHangFromTheStaticBody) {
         [](size_t i, double s) { return !((i % 3 == 1 && s > 0.4) || (i % 3 == 2 && s < 0.6)); }));
 }
 
+// The same parallel drawers with the pair (0, 2) given as free (KinematicsConfig::free_pairs,
+// what the pipeline passes once the free-motion test has typed a joint to the static body
+// disconnected): drawer 2 may no longer hang from the cabinet, and its motion relative to
+// drawer 1 is the next joint: prismatic along the rail, hung from drawer 1. The oracle is the
+// scene: relative to each other the drawers slide along kRail, by the difference of their
+// openings. Drawer 1 is as before.
+TEST(KinematicStructure, FreePairIsNoJointAndTheChildTakesItsNextParent) {
+    const DrawerScene scene = drawer_scene(
+        5,
+        [](double s) {
+            return std::array<double, 2>{0.25 * std::min(1.0, 2.0 * s),
+                                         0.25 * std::max(0.0, 2.0 * s - 1.0)};
+        },
+        [](size_t, double) { return true; });
+    const auto poses = motion::estimate_body_poses(scene.tracks, scene.labels, 3, {});
+    KinematicsConfig config;
+    config.free_pairs = {{2, 0}};  // either order
+    const KinematicsResult r =
+        estimate_kinematics(scene.tracks, scene.labels, poses.T_camera_body, config);
+    ASSERT_TRUE(r.ok) << r.message;
+    const Joint* first = joint_of(r.model, 1);
+    const Joint* second = joint_of(r.model, 2);
+    ASSERT_NE(first, nullptr);
+    ASSERT_NE(second, nullptr);
+    EXPECT_EQ(first->parent, 0);
+    EXPECT_EQ(first->type, JointType::Prismatic);
+    EXPECT_EQ(second->parent, 1);
+    EXPECT_EQ(second->type, JointType::Prismatic);
+    // Under the noise of two bodies' poses (measured 2.2 deg), against 2 deg for one.
+    EXPECT_LT(test::axis_angle_deg(second->axis, kRail), 3.0);
+    // Its travel against drawer 1 over the sequence: 0.25 m (drawer 1 out, drawer 2 in) at the
+    // middle, then back to 0 as drawer 2 catches up.
+    ASSERT_EQ(second->values.size(), 60u);
+    const auto [lo, hi] = std::minmax_element(second->values.begin(), second->values.end());
+    EXPECT_NEAR(*hi - *lo, 0.25, 0.02);
+}
+
 }  // namespace
 }  // namespace articulate::kinematics

@@ -157,21 +157,30 @@ TEST(KltTracker, GridGivesWeaklyTexturedRegionsTheirShare) {
 
 // A textured square appears on a flat grey region while the rest of the image stays tracked:
 // the periodic top-up of the cells it covers puts features on it within redetect_interval
-// frames, although the global budget was never short. A flat region with sensor-like noise
-// only gets no corners (the quality floor).
+// frames, although the global budget was never short. A flat region with sensor noise, fresh
+// in every frame as a camera's is, keeps (almost) no corners: the quality floor keeps them off
+// it; one of the noise's corners may survive the forward-backward check of a 9 px window (none
+// did with 21 px, whose gradient matrix the noise left too weak), against the square's 20+.
 TEST(KltTracker, SurfaceComingIntoViewGetsFeatures) {
     PinholeCamera cam;
     cv::Mat base = random_texture(cam.width, cam.height, 4);
     const cv::Rect flat(cam.width / 2, cam.height / 4, cam.width / 3, cam.height / 2);
     base(flat).setTo(cv::Scalar::all(90));
-    cv::Mat noise(flat.size(), CV_8UC3);
-    cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(1.5));
-    cv::add(base(flat), noise, base(flat));
+    cv::RNG rng(7);
+    const auto with_noise = [&](const cv::Mat& image) {
+        cv::Mat out = image.clone(), region, noise(flat.size(), CV_16SC3);
+        rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.5);
+        out(flat).convertTo(region, CV_16SC3);
+        region += noise;
+        cv::Mat target = out(flat);
+        region.convertTo(target, CV_8UC3);
+        return out;
+    };
     tracking::KltConfig cfg;
     tracking::KltTracker tracker(cam, cfg);
-    for (int t = 0; t < 3; ++t) tracker.add_frame(make_frame(t, base.clone()));
+    for (int t = 0; t < 3; ++t) tracker.add_frame(make_frame(t, with_noise(base)));
     const cv::Rect inner(flat.x + 15, flat.y + 15, flat.width - 30, flat.height - 30);
-    EXPECT_EQ(features_inside(tracker, inner), 0);
+    EXPECT_LE(features_inside(tracker, inner), 1);
     cv::Mat with_square = base.clone();
     const cv::Rect square(flat.x + 20, flat.y + 20, flat.width - 40, flat.height - 40);
     random_texture(square.width, square.height, 5).copyTo(with_square(square));

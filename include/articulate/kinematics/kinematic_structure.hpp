@@ -24,6 +24,12 @@ struct KinematicsConfig {
     /// factor over "disconnected") is at least this share of the best parent's: the data of
     /// parallel drawers cannot tell a drawer-in-drawer chain from two drawers in the cabinet.
     double root_preference = 0.9;
+    /// Pairs of bodies (either order) known to move freely against each other: the free-motion
+    /// test typed their joint disconnected (apply_free_motion). No connected joint joins them in
+    /// the tree, so a child that the root preference hung from the static body, and whose
+    /// joint there proved free, goes to the parent its motion is a joint to (a laptop's lid
+    /// hangs from its base, pushed and turned on the table, not from the table).
+    std::vector<std::pair<int, int>> free_pairs;
 
     bool is_valid(std::string* why = nullptr) const;
 };

@@ -97,6 +97,9 @@ struct PipelineResult {
     /// Revolute joints to the static body typed disconnected by the free-motion test
     /// (kinematics::JointFitConfig::test_free_motion).
     int num_free_motion = 0;
+    /// Of those, the bodies hung from another parent afterwards: the tree chosen again without
+    /// their free joints gave them a connected joint to a moving body.
+    int num_rehung = 0;
 };
 
 /// Runs the pipeline over the frames of `source` (from its current position). Throws

@@ -31,7 +31,13 @@ struct KltConfig {
     double motion_boost = 1.0;
     double motion_threshold = 25.0;      ///< [grey levels]
     double motion_cell_fraction = 0.02;
-    int window_size = 21;          ///< [px] Lucas-Kanade window
+    /// [px] Lucas-Kanade window. Small: a window that straddles a depth edge is dragged along
+    /// by the nearer surface, and one on a turning surface is foreshortened across its width,
+    /// so its centre drifts over the surface; both grow with the window. Over the simulated
+    /// suite 9 px against OpenCV's 21 put every hinge of the door, laptop, microwave and
+    /// occluded box within 2 deg / 1 cm (36 of 36, against 32; the cabinet's door 8 of 9,
+    /// against 2) and cut tracking by a tenth (BENCHMARK.md, "Lucas-Kanade window").
+    int window_size = 9;
     int pyramid_levels = 3;        ///< covers motions of up to ~ window * 2^levels / 2 pixels
     /// [px] a feature whose backward track misses its start by more than this is dropped: the
     /// window slid onto another surface (occlusion, depth edge) or the track diverged.
