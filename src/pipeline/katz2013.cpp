@@ -213,14 +213,10 @@ bool explains_better(const kinematics::JointSupportResult& after,
     return n > 0 && sum_after < sum_before;
 }
 
-}  // namespace
-
-namespace {
-
-/// The children whose joint to the static body the free-motion test made disconnected, given
-/// the parent their motion is a joint to: the tree is chosen again without those pairs
-/// (KinematicsConfig::free_pairs), and each such child that now hangs by a connected joint from
-/// another body keeps it; the others keep their free joint to the static body. The root
+/// The children whose joint to the static body the free-motion test made disconnected get the
+/// parent their motion is a joint to, if there is one: the tree is chosen again without those
+/// pairs (KinematicsConfig::free_pairs), and each such child that now hangs by a connected joint
+/// from another body keeps it; the others keep their free joint to the static body. The root
 /// preference hangs a child from the static body whenever that joint's evidence comes close to
 /// its best parent's; once the test has shown it is no joint, the next parent is the one.
 /// Returns the children hung anew.
