@@ -219,17 +219,19 @@ bool explains_better(const kinematics::JointSupportResult& after,
 /// from another body keeps it; the others keep their free joint to the static body. The root
 /// preference hangs a child from the static body whenever that joint's evidence comes close to
 /// its best parent's; once the test has shown it is no joint, the next parent is the one.
-/// Returns the children hung anew.
+/// `types_before`: the type of each of kin.model's joints before the test. Returns the
+/// children hung anew.
 int rehang_free_children(const FeatureTracks& tracks, const std::vector<int>& labels,
                          const motion::BodyPosesResult& poses,
-                         const kinematics::KinematicsConfig& config, const KinematicModel& before,
+                         const kinematics::KinematicsConfig& config,
+                         const std::vector<JointType>& types_before,
                          kinematics::KinematicsResult& kin) {
     kinematics::KinematicsConfig again = config;
     again.joint.test_free_motion = false;
     for (size_t i = 0; i < kin.model.joints.size(); ++i) {
         const Joint& j = kin.model.joints[i];
         if (j.parent == 0 && j.type == JointType::Disconnected &&
-            before.joints[i].type != JointType::Disconnected)
+            types_before[i] != JointType::Disconnected)
             again.free_pairs.emplace_back(0, j.child);
     }
     if (again.free_pairs.empty()) return 0;
@@ -250,27 +252,23 @@ int rehang_free_children(const FeatureTracks& tracks, const std::vector<int>& la
     if (rehung_children.empty()) return 0;
     // Every other body keeps its parent and joint type: a child hung anew must not turn the
     // tree around (a laptop's free base hung from its lid, and the lid from the table).
+    const auto is_free = [&](const Joint& j) {
+        return std::find(again.free_pairs.begin(), again.free_pairs.end(),
+                         std::make_pair(j.parent, j.child)) != again.free_pairs.end();
+    };
     for (const Joint& j : next.model.joints) {
         if (std::find(rehung_children.begin(), rehung_children.end(), j.child) !=
             rehung_children.end())
             continue;
         const Joint* old = joint_of(kin.model, j.child);
-        const bool was_free =
-            std::find(again.free_pairs.begin(), again.free_pairs.end(),
-                      std::make_pair(j.parent, j.child)) != again.free_pairs.end();
-        if (!old || old->parent != j.parent || (!was_free && old->type != j.type)) return 0;
+        if (!old || old->parent != j.parent || (!is_free(j) && old->type != j.type)) return 0;
     }
-    const int rehung = static_cast<int>(rehung_children.size());
-    // The rest of the tree as the pass before chose it, the free joints kept where no other
-    // parent took the child (the new pass's joint there lacks the free-motion evidence).
-    for (const auto& [parent, child] : again.free_pairs) {
-        const Joint* now = joint_of(next.model, child);
-        if (now && now->parent == parent)
-            for (Joint& j : next.model.joints)
-                if (j.child == child) j = *joint_of(kin.model, child);
-    }
+    // The free joints kept where no other parent took the child (the new pass's joint there
+    // lacks the free-motion evidence).
+    for (Joint& j : next.model.joints)
+        if (is_free(j)) j = *joint_of(kin.model, j.child);
     kin = std::move(next);
-    return rehung;
+    return static_cast<int>(rehung_children.size());
 }
 
 }  // namespace
@@ -494,11 +492,12 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
     }
     if (config.kinematics.joint.test_free_motion && config.max_joint_check_passes > 0 &&
         config.joint_check.min_share > 0.0) {
-        const KinematicModel before = kin.model;
+        std::vector<JointType> types_before;
+        for (const Joint& j : kin.model.joints) types_before.push_back(j.type);
         result.num_free_motion = kinematics::apply_free_motion(kin, poses.T_camera_body);
         if (result.num_free_motion > 0)
             result.num_rehung = rehang_free_children(result.tracks, result.labels, poses,
-                                                     loop_kinematics, before, kin);
+                                                     loop_kinematics, types_before, kin);
     }
     result.model = std::move(kin.model);
     for (const Joint& j : result.model.joints)
