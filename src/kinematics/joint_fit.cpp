@@ -143,8 +143,15 @@ std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const
                     const Pose M = poses->T_camera_body[static_cast<size_t>(t)] * T_ref_inv;
                     // Displacement of the child's centroid: the frame origin may be metres
                     // away, where rotation noise would masquerade as translation.
-                    last = revolute ? so3_log(M.linear()).dot(a)
-                                    : (M * d.centroid - d.centroid).dot(a);
+                    if (revolute) {
+                        // The rotation's angle lies in [-pi, pi]: a wheel turns further. The
+                        // turn closest to the last value continues it.
+                        const double angle = so3_log(M.linear()).dot(a);
+                        last = angle + 2.0 * std::numbers::pi *
+                                           std::round((last - angle) / (2.0 * std::numbers::pi));
+                    } else {
+                        last = (M * d.centroid - d.centroid).dot(a);
+                    }
                 }
                 values[static_cast<size_t>(t)] = t <= end ? last : std::nan("");
             }

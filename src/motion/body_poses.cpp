@@ -61,35 +61,42 @@ void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
         fit.seed = config.fit.seed + static_cast<uint64_t>(t);
         RigidFitResult r = fit_rigid(src, dst, fit);
         if (!r.ok) continue;
-        if (config.continuity_angle > 0.0 && !valid_frames.empty()) {
-            // Hand-driven motion changes a pose smoothly at camera rate: a fit far from the
-            // constant-velocity prediction is the consensus of features that slid off the body
-            // or stopped with the background (a door seen edge-on). Then the fit is redone on
-            // the features the prediction explains, and the frame is dropped if that fails too.
-            // The velocity over at least kVelocityBaseline frames: from consecutive noisy poses
-            // it would carry twice their noise into the prediction, and the error grows with
-            // every frame extrapolated (a body seen a few features at a time lost its chain
-            // that way). Before that much history, the prediction is the last pose.
-            constexpr int kVelocityBaseline = 5;
-            const int t1 = valid_frames.back();
-            int t0 = -1;
+        // Hand-driven motion changes a pose smoothly at camera rate: a fit far from the
+        // constant-velocity prediction is the consensus of features that slid off the body or
+        // stopped with the background (a door seen edge-on). Then the fit is redone on the
+        // features the prediction explains, and the frame is dropped if that fails too. The
+        // velocity over at least kVelocityBaseline frames: from consecutive noisy poses it
+        // would carry twice their noise into the prediction, and the error grows with every
+        // frame extrapolated (a body seen a few features at a time lost its chain that way).
+        // Before that much history the prediction is the last pose, and the gate twice as
+        // wide: the last pose as the prediction with the gate's own width stopped every body
+        // turning faster than its angle per frame (a wheel rolling at 7 deg per frame lost its
+        // chain at its second frame), and no gate at all let a lid seen on a few features jump
+        // by 27 deg at its fourth frame and stay there.
+        constexpr int kVelocityBaseline = 5;
+        constexpr double kWidthWithoutVelocity = 2.0;
+        int t0 = -1;
+        if (!valid_frames.empty())
             for (auto it = valid_frames.rbegin(); it != valid_frames.rend(); ++it)
-                if (std::abs(t1 - *it) >= kVelocityBaseline) {
+                if (std::abs(valid_frames.back() - *it) >= kVelocityBaseline) {
                     t0 = *it;
                     break;
                 }
+        if (config.continuity_angle > 0.0 && !valid_frames.empty()) {
+            const int t1 = valid_frames.back();
             const Pose& T1 = traj.T_camera_body[static_cast<size_t>(t1)];
             const Pose predicted =
                 t0 >= 0 ? interpolate(traj.T_camera_body[static_cast<size_t>(t0)], T1,
                                       1.0 + static_cast<double>(t - t1) / (t1 - t0))
                         : T1;
-            const double gap = std::abs(t - t1);
+            const double gap = std::abs(t - t1), width = t0 >= 0 ? 1.0 : kWidthWithoutVelocity;
             const auto plausible = [&](const Pose& T) {
                 return rotation_distance(T, predicted) <=
-                           config.continuity_angle + config.continuity_angle_per_frame * gap &&
+                           width * (config.continuity_angle +
+                                    config.continuity_angle_per_frame * gap) &&
                        translation_distance(T, predicted) <=
-                           config.continuity_translation +
-                               config.continuity_translation_per_frame * gap;
+                           width * (config.continuity_translation +
+                                    config.continuity_translation_per_frame * gap);
             };
             if (!plausible(r.T_dst_src)) {
                 near_src.clear();

@@ -309,6 +309,28 @@ TEST(JointFit, PosesGiveAxisAndValues) {
     expect_values(r.values, angles, 1e-9);
 }
 
+// A wheel rolling at 0.125 rad per frame turns 7.4 rad in 60 frames. Each pose's rotation angle
+// lies in [-pi, pi]; the values continue from the last one instead of jumping back by 2 pi each
+// half turn. Oracle: the exact angles.
+TEST(JointFit, WheelValuesTurnPastHalfATurn) {
+    const Eigen::Vector3d a = Eigen::Vector3d(0.0, -0.44, 0.9).normalized(), p(0.1, 0.05, 0.9);
+    const auto angles = test::linspace(0.0, 59 * 0.125, 60);
+    const Eigen::Vector3d e1 = a.unitOrthogonal(), e2 = a.cross(e1);
+    std::vector<Eigen::Vector3d> features;
+    for (int i = 0; i < 8; ++i)
+        features.push_back(p +
+                           (0.015 + 0.003 * i) * (std::cos(0.8 * i) * e1 + std::sin(0.8 * i) * e2));
+    const auto motion = revolute_motion(a, p, angles);
+    RigidTrajectory poses;
+    for (const Pose& M : motion) poses.push_back(M);
+    const JointFitResult r =
+        fit_joint(test::apply_motion(features, motion), poses, JointFitConfig{});
+    ASSERT_EQ(r.type, JointType::Revolute);
+    EXPECT_LT(test::axis_angle_deg(r.axis, a), 1e-6);
+    EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 1e-6);
+    expect_values(r.values, angles, 1e-6);
+}
+
 namespace {
 
 /// fit_joint on a door's Kinect-noisy features turning about a = y through p = (-0.3, 0, 2) by

@@ -73,13 +73,14 @@ TEST(BodyPoses, RecoversExactMotion) {
     EXPECT_TRUE(r.warnings.empty());
 }
 
-// A door seen edge-on: from frame 20 on, 24 of its 40 features are points of the wall behind
-// it (their windows slid there; they keep the layout they had on the door, so they agree with
-// each other on one rigid motion) while 16 still turn with the door. The slid ones are the
+// A door seen edge-on: from frame slide_from on, 24 of its 40 features are points of the wall
+// behind it (their windows slid there; they keep the layout they had on the door, so they agree
+// with each other on one rigid motion) while 16 still turn with the door. The slid ones are the
 // majority, so a per-frame RANSAC fit follows them; the continuity gate sees the jump from the
 // constant-velocity prediction and refits on the features the prediction explains. (Features
-// that stall gradually look like a body that stops: no gate can tell.)
-TEST(BodyPoses, ContinuityGateKeepsABodyWhoseFeaturesStopped) {
+// that stall gradually look like a body that stops: no gate can tell.) Returns the largest
+// rotation error of the door's poses under `config`.
+double worst_door_pose(int slide_from, const BodyPosesConfig& config) {
     const int frames = 40;
     std::mt19937 rng(2);
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -99,7 +100,7 @@ TEST(BodyPoses, ContinuityGateKeepsABodyWhoseFeaturesStopped) {
         M.translation() = Eigen::Vector3d(0, 0, 2.0) - M.linear() * Eigen::Vector3d(0, 0, 2.0);
         motion.push_back(M);
         for (int i = 0; i < 40; ++i) {
-            const bool slid = i < 24 && t >= 20;
+            const bool slid = i < 24 && t >= slide_from;
             const Eigen::Vector3d p =
                 slid ? Eigen::Vector3d(p0[static_cast<size_t>(i)] + Eigen::Vector3d(0.0, 0.0, 0.4))
                      : Eigen::Vector3d(motion[static_cast<size_t>(t)] * p0[static_cast<size_t>(i)]);
@@ -108,26 +109,77 @@ TEST(BodyPoses, ContinuityGateKeepsABodyWhoseFeaturesStopped) {
             o.point = p.cast<float>();
         }
     }
-    const auto worst = [&](const BodyPosesConfig& config) {
-        const BodyPosesResult r = estimate_body_poses(tracks, labels, 1, config);
-        const RigidTrajectory& T = r.T_camera_body.at(0);
-        double err = 0.0;
-        for (int t = 0; t < frames; ++t) {
-            EXPECT_TRUE(T.valid[static_cast<size_t>(t)]) << t;
-            const Pose M = T.T_camera_body[static_cast<size_t>(t)] * T.T_camera_body[0].inverse();
-            err = std::max(err, rotation_distance(M, motion[static_cast<size_t>(t)]));
-        }
-        return err;
-    };
-    EXPECT_LT(worst(BodyPosesConfig{}), 1e-4);
+    const BodyPosesResult r = estimate_body_poses(tracks, labels, 1, config);
+    const RigidTrajectory& T = r.T_camera_body.at(0);
+    double err = 0.0;
+    for (int t = 0; t < frames; ++t) {
+        EXPECT_TRUE(T.valid[static_cast<size_t>(t)]) << t;
+        const Pose M = T.T_camera_body[static_cast<size_t>(t)] * T.T_camera_body[0].inverse();
+        err = std::max(err, rotation_distance(M, motion[static_cast<size_t>(t)]));
+    }
+    return err;
+}
+
+TEST(BodyPoses, ContinuityGateKeepsABodyWhoseFeaturesStopped) {
+    EXPECT_LT(worst_door_pose(20, BodyPosesConfig{}), 1e-4);
     BodyPosesConfig ungated;
     ungated.continuity_angle = 0.0;
-    EXPECT_GT(worst(ungated), 0.3);  // follows the slid features: tens of degrees off
+    EXPECT_GT(worst_door_pose(20, ungated), 0.3);  // follows the slid features: tens of degrees off
     BodyPosesConfig bad;
     bad.continuity_translation = -0.01;
     std::string why;
     EXPECT_FALSE(bad.is_valid(&why));
     EXPECT_NE(why.find("continuity"), std::string::npos);
+}
+
+// The same slide at frame 2, before the poses give a velocity: the gate, twice as wide about the
+// last pose then, still catches the jump of 40 cm.
+TEST(BodyPoses, ContinuityGateCatchesAJumpBeforeItHasAVelocity) {
+    EXPECT_LT(worst_door_pose(2, BodyPosesConfig{}), 1e-4);
+    BodyPosesConfig ungated;
+    ungated.continuity_angle = 0.0;
+    EXPECT_GT(worst_door_pose(2, ungated), 0.3);
+}
+
+// A wheel rolling at 7.2 deg per frame (0.125 rad, the simulated truck's), faster than the
+// gate's 5 deg + 1.5 deg per frame. Before a velocity over 5 frames exists there is no
+// prediction to gate against; the last pose as the prediction stopped the chain at the second
+// frame. Then the constant-velocity prediction follows it. Oracle: the exact motion.
+TEST(BodyPoses, ContinuityGateLetsAFastWheelStartItsChain) {
+    const int frames = 30;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    FeatureTracks tracks;
+    std::vector<Eigen::Vector3d> p0;
+    const Eigen::Vector3d centre(0.1, 0.05, 0.9), axle(0.0, -0.44, 0.9);
+    const Eigen::Vector3d e1 = axle.normalized().unitOrthogonal(), e2 = axle.normalized().cross(e1);
+    for (int i = 0; i < 24; ++i) {
+        tracks.add_feature();
+        const double r = 0.04 * std::sqrt(u(rng)), phi = 2.0 * M_PI * u(rng);
+        p0.push_back(centre + r * (std::cos(phi) * e1 + std::sin(phi) * e2));
+    }
+    std::vector<Pose, Eigen::aligned_allocator<Pose>> motion;
+    for (int t = 0; t < frames; ++t) {
+        tracks.add_frame();
+        Pose M = Pose::Identity();  // turning about the axle while rolling 5 mm per frame
+        M.linear() = Eigen::AngleAxisd(0.125 * t, axle.normalized()).toRotationMatrix();
+        M.translation() = centre - M.linear() * centre + Eigen::Vector3d(0.005 * t, 0.0, 0.0);
+        motion.push_back(M);
+        for (int i = 0; i < 24; ++i) {
+            TrackObservation& o = tracks.at(i, t);
+            o.seen = o.has_point = true;
+            o.point = (M * p0[static_cast<size_t>(i)]).cast<float>();
+        }
+    }
+    const BodyPosesResult r =
+        estimate_body_poses(tracks, std::vector<int>(24, 0), 1, BodyPosesConfig{});
+    const RigidTrajectory& T = r.T_camera_body.at(0);
+    for (int t = 0; t < frames; ++t) {
+        ASSERT_TRUE(T.valid[static_cast<size_t>(t)]) << t;
+        const Pose M = T.T_camera_body[static_cast<size_t>(t)] * T.T_camera_body[0].inverse();
+        EXPECT_LT(rotation_distance(M, motion[static_cast<size_t>(t)]), 1e-4) << t;
+        EXPECT_LT(translation_distance(M, motion[static_cast<size_t>(t)]), 1e-4) << t;
+    }
 }
 
 // A relay of tracks, as on a door turning edge-on: group A is seen in frames 0-19, B in 10-39,

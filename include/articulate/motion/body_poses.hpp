@@ -32,8 +32,10 @@ struct BodyPosesConfig {
     /// gap [rad], or continuity_translation + continuity_translation_per_frame * gap [m], from
     /// the constant-velocity prediction (velocity between the last valid frame and one at least
     /// 5 frames before it; gap: frames since the last valid one) is refit on the features within
-    /// continuity_translation of the prediction, and dropped if that fit is off as well. 0 = no
-    /// gate (Katz 2013).
+    /// continuity_translation of the prediction, and dropped if that fit is off as well. Until
+    /// that velocity exists the prediction is the last pose and the bounds are twice as wide:
+    /// with its own width the gate stopped every body turning faster than its angle per frame
+    /// (a wheel). 0 = no gate (Katz 2013).
     double continuity_angle = 0.09;                  ///< [rad] about 5 deg
     double continuity_angle_per_frame = 0.026;       ///< [rad] about 1.5 deg
     double continuity_translation = 0.03;            ///< [m]
