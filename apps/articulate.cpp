@@ -29,6 +29,24 @@ void add_clustering_threshold(CLI::App* cmd, std::optional<double>& epsilon,
                         "(default 2.4; 0: fixed)");
 }
 
+/// The pipeline settings `run` and `eval`'s suites share (PipelineTuning).
+void add_pipeline_tuning(CLI::App* cmd, PipelineTuning& tuning, const std::string& prefix) {
+    cmd->add_option("--klt-window", tuning.klt_window,
+                    prefix +
+                        "Lucas-Kanade window [px] (default 9; OpenCV's default 21 drags windows "
+                        "along depth edges)");
+    cmd->add_option("--min-cluster-fraction", tuning.min_cluster_fraction,
+                    prefix +
+                        "smallest cluster kept as a body, as a share of the features seen in "
+                        "enough frames (default 0.02; lower finds small parts in a richly "
+                        "textured scene, and more spurious bodies)");
+    cmd->add_option("--motion-boost", tuning.motion_boost,
+                    prefix +
+                        "grid cells where the image changed since the last frame get this many "
+                        "times their share of new corners, so that moving parts carry more "
+                        "features (default 4; 1: off)");
+}
+
 /// --colour-topic / --depth-topic: a ROS bag's topics instead of the ones the reader chooses.
 void add_bag_topics(CLI::App* cmd, articulate::io::BagTopics& topics) {
     cmd->add_option("--colour-topic", topics.colour,
@@ -111,13 +129,7 @@ void add_run(CLI::App& app, Action& action) {
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,
                     "smallest cluster kept as a body (default 5)");
-    cmd->add_option("--klt-window", opts->klt_window,
-                    "Lucas-Kanade window [px] (default 9; OpenCV's default 21 drags windows "
-                    "along depth edges)");
-    cmd->add_option("--min-cluster-fraction", opts->min_cluster_fraction,
-                    "smallest cluster kept as a body, as a share of the features seen in "
-                    "enough frames (default 0.02; lower finds small parts in a richly textured "
-                    "scene, and more spurious bodies)");
+    add_pipeline_tuning(cmd, opts->tuning, "");
     cmd->add_option("--smoothing", opts->smoothing_half_window,
                     "smooth 3-D points over +-n frames (local line) before clustering "
                     "(default 4)");
@@ -187,11 +199,7 @@ void add_eval(CLI::App& app, Action& action) {
     cmd->add_option("--trials", opts->trials, "separation: seeds per noise level (default 5)");
     add_clustering_threshold(cmd, opts->epsilon, opts->epsilon_reference_depth, "separation: ");
     cmd->add_flag("--keep", opts->keep, "suite: keep the rendered sequences in --work");
-    cmd->add_option("--min-cluster-fraction", opts->min_cluster_fraction,
-                    "suite: the pipeline's smallest cluster as a share of the features "
-                    "(default 0.02, as run's)");
-    cmd->add_option("--klt-window", opts->klt_window,
-                    "suite: the pipeline's Lucas-Kanade window [px] (default 9, as run's)");
+    add_pipeline_tuning(cmd, opts->tuning, "suite, as run's: ");
     cmd->callback([&action, opts] { action = [opts] { return run_eval(*opts); }; });
 }
 

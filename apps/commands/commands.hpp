@@ -17,6 +17,14 @@ struct InfoOptions {
 };
 int run_info(const InfoOptions& options);
 
+/// Pipeline settings that `run` and `eval`'s suites both take; unset ones keep the defaults of
+/// pipeline::Katz2013Config.
+struct PipelineTuning {
+    std::optional<double> min_cluster_fraction;  ///< smallest cluster as a share of the features
+    std::optional<int> klt_window;               ///< [px] Lucas-Kanade window
+    std::optional<double> motion_boost;          ///< detection share of cells that changed (1: off)
+};
+
 struct RunOptions {
     std::string sequence;          ///< sequence folder, TUM folder (RGB-D needed)
     std::string out;               ///< output folder
@@ -40,8 +48,7 @@ struct RunOptions {
     bool no_free_motion_test = false;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;
-    std::optional<double> min_cluster_fraction;  ///< smallest cluster as a share of the features
-    std::optional<int> klt_window;               ///< [px] Lucas-Kanade window
+    PipelineTuning tuning;
     std::optional<int> smoothing_half_window;
     std::optional<double> max_violation_fraction;
 };
@@ -88,8 +95,7 @@ struct EvalOptions {
     std::optional<double> epsilon;  ///< separation: clustering threshold [m] (default 0.02)
     std::optional<double> epsilon_reference_depth;  ///< separation: depth-scaled threshold [m]
     bool keep = false;         ///< suite: keep the rendered sequences
-    std::optional<double> min_cluster_fraction;  ///< suite: the pipeline's cluster share limit
-    std::optional<int> klt_window;               ///< suite: the pipeline's Lucas-Kanade window
+    PipelineTuning tuning;     ///< suite: the pipeline's settings other than the defaults
 };
 int run_eval(const EvalOptions& options);
 

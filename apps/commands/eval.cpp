@@ -15,6 +15,7 @@
 #include "articulate/io/model_io.hpp"
 #include "articulate/sim/simulate.hpp"
 #include "commands/commands.hpp"
+#include "commands/tuning.hpp"
 
 namespace articulate::cli {
 
@@ -64,7 +65,8 @@ int run_separation(const EvalOptions& o) {
     if (o.epsilon) config.greedy.epsilon_motion = *o.epsilon;
     if (o.epsilon_reference_depth)
         config.greedy.epsilon_reference_depth = *o.epsilon_reference_depth;
-    if (o.min_cluster_fraction) config.greedy.min_cluster_fraction = *o.min_cluster_fraction;
+    if (o.tuning.min_cluster_fraction)
+        config.greedy.min_cluster_fraction = *o.tuning.min_cluster_fraction;
     if (std::string why; !config.is_valid(&why)) throw InputError("", "invalid option: " + why);
     const auto start = std::chrono::steady_clock::now();
     const eval::SeparationResult r =
@@ -113,10 +115,7 @@ int run_named_suite(const EvalOptions& o) {
                      : fs::path(o.work_dir);
     options.keep_sequences = o.keep;
     options.mask_frames = o.mask_frames;
-    if (o.min_cluster_fraction)
-        options.pipeline.segmentation.min_cluster_fraction = *o.min_cluster_fraction;
-    if (o.klt_window)
-        options.pipeline.klt.window_size = options.pipeline.sift.klt.window_size = *o.klt_window;
+    apply_tuning(o.tuning, options.pipeline);
     if (std::string why; !options.pipeline.is_valid(&why))
         throw InputError("", "invalid option: " + why);
     fs::create_directories(options.work_dir);
@@ -139,16 +138,12 @@ int run_named_suite(const EvalOptions& o) {
     // default's.
     std::string markdown = eval::to_markdown(result);
     nlohmann::json json = eval::to_json(result);
-    std::ostringstream note;
-    if (o.min_cluster_fraction) {
-        note << "Pipeline with --min-cluster-fraction " << *o.min_cluster_fraction << "\n\n";
-        json["min_cluster_fraction"] = *o.min_cluster_fraction;
-    }
-    if (o.klt_window) {
-        note << "Pipeline with --klt-window " << *o.klt_window << "\n\n";
-        json["klt_window"] = *o.klt_window;
-    }
-    markdown = note.str() + markdown;
+    if (const std::string tuned = describe_tuning(o.tuning); !tuned.empty())
+        markdown = "Pipeline with " + tuned + "\n\n" + markdown;
+    if (o.tuning.min_cluster_fraction)
+        json["min_cluster_fraction"] = *o.tuning.min_cluster_fraction;
+    if (o.tuning.klt_window) json["klt_window"] = *o.tuning.klt_window;
+    if (o.tuning.motion_boost) json["motion_boost"] = *o.tuning.motion_boost;
     write_outputs(o, markdown, json);
     std::cerr << "[eval] " << result.cases.size() << " cases, " << result.failures
               << " could not run, " << result.seconds << " s\n";

@@ -1,5 +1,7 @@
 // `articulate run`: the Katz 2013 pipeline on a sequence, writing model.json, model.urdf,
 // joint_states.csv and overlay images into the output folder.
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -8,7 +10,6 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
 
 #include "articulate/core/error.hpp"
 #include "articulate/eval/tracks_csv.hpp"
@@ -17,6 +18,7 @@
 #include "articulate/pipeline/katz2013.hpp"
 #include "articulate/report/overlay.hpp"
 #include "commands/commands.hpp"
+#include "commands/tuning.hpp"
 
 namespace articulate::cli {
 
@@ -51,8 +53,7 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.no_free_motion_test) c.kinematics.joint.test_free_motion = false;
     if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
     if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
-    if (o.min_cluster_fraction) c.segmentation.min_cluster_fraction = *o.min_cluster_fraction;
-    if (o.klt_window) c.klt.window_size = c.sift.klt.window_size = *o.klt_window;
+    apply_tuning(o.tuning, c);
     if (o.smoothing_half_window) c.segmentation.smoothing_half_window = *o.smoothing_half_window;
     if (o.max_violation_fraction)
         c.segmentation.max_violation_fraction = *o.max_violation_fraction;

@@ -197,6 +197,25 @@ bool same_tree(const KinematicModel& a, const KinematicModel& b) {
     return true;
 }
 
+/// The children (by body id, of num_bodies) whose parent or joint type differs between a and b,
+/// or that have a joint in one only.
+std::vector<char> changed_children(const KinematicModel& a, const KinematicModel& b,
+                                   int num_bodies) {
+    std::vector<char> changed(static_cast<size_t>(num_bodies), 0);
+    const auto mark = [&](const KinematicModel& x, const KinematicModel& y) {
+        for (const Joint& j : x.joints) {
+            const auto k = std::find_if(y.joints.begin(), y.joints.end(),
+                                        [&](const Joint& z) { return z.child == j.child; });
+            if ((k == y.joints.end() || k->parent != j.parent || k->type != j.type) &&
+                j.child >= 0 && j.child < num_bodies)
+                changed[static_cast<size_t>(j.child)] = 1;
+        }
+    };
+    mark(a, b);
+    mark(b, a);
+    return changed;
+}
+
 /// Whether `after` explains the labelled features judged by both checks better than `before`:
 /// a smaller mean of their median errors.
 bool explains_better(const kinematics::JointSupportResult& after,
@@ -424,24 +443,51 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
         // well-tracked feature that the old joint merely fitted less well is no reason to lose
         // a small lid's longest track. The check sharpens joints, it does not choose the tree:
         // a pass after which some body hangs from another parent or has another joint type is
-        // undone (the joint it checked against was not the one the data settle on, such as a
+        // tried once more keeping that body's features, and undone if the tree still changes
+        // (the joint it checked against was not the one the data settle on, such as a
         // revolute fit to a base pushed freely).
         double check_pose_seconds = 0.0;  // poses estimated again by the check: motion time
         kinematics::JointSupportResult support;
         if (config.max_joint_check_passes > 0 && kin.ok)
             support = kinematics::joint_support(result.tracks, result.labels, poses.T_camera_body,
                                                 kin, config.joint_check);
-        for (int pass = 0; pass < config.max_joint_check_passes && kin.ok; ++pass) {
-            if (support.off_joint.empty()) break;
-            std::vector<int> labels = result.labels;
-            for (int f : support.off_joint) labels[static_cast<size_t>(f)] = -1;
+        // The features left out, the poses and joints again; false if the tree changed.
+        std::vector<int> labels;
+        motion::BodyPosesResult next_poses;
+        kinematics::KinematicsResult next;
+        const auto estimate_without = [&](const std::vector<int>& off) {
+            labels = result.labels;
+            for (int f : off) labels[static_cast<size_t>(f)] = -1;
             const Stopwatch pose_time;
-            motion::BodyPosesResult next_poses =
+            next_poses =
                 motion::estimate_body_poses(result.tracks, labels, num_bodies, config.motion);
             check_pose_seconds += pose_time.seconds();
-            kinematics::KinematicsResult next = kinematics::estimate_kinematics(
-                result.tracks, labels, next_poses.T_camera_body, loop_kinematics);
-            if (!next.ok || !same_tree(kin.model, next.model)) {
+            next = kinematics::estimate_kinematics(result.tracks, labels, next_poses.T_camera_body,
+                                                   loop_kinematics);
+            return next.ok && same_tree(kin.model, next.model);
+        };
+        for (int pass = 0; pass < config.max_joint_check_passes && kin.ok; ++pass) {
+            if (support.off_joint.empty()) break;
+            bool same = estimate_without(support.off_joint);
+            if (!same && next.ok) {
+                // Left out, a small body's few off-joint features can change its own joint
+                // (the simulated microwave's turntable became prismatic), which is no reason
+                // to keep a door's: the features of the children whose joint changed stay,
+                // the others' are left out, once more.
+                const std::vector<char> changed =
+                    changed_children(kin.model, next.model, num_bodies);
+                std::vector<int> off;
+                for (int f : support.off_joint) {
+                    const int l = result.labels[static_cast<size_t>(f)];
+                    if (l >= 0 && l < num_bodies && !changed[static_cast<size_t>(l)])
+                        off.push_back(f);
+                }
+                if (!off.empty() && off.size() < support.off_joint.size()) {
+                    support.off_joint = std::move(off);
+                    same = estimate_without(support.off_joint);
+                }
+            }
+            if (!same) {
                 ++result.num_joint_checks_undone;
                 break;
             }

@@ -44,6 +44,8 @@ bool KltConfig::is_valid(std::string* why) const {
     if (!(quality_level > 0.0 && quality_level < 1.0)) return fail("quality_level must be in (0, 1)");
     if (!(motion_boost >= 1.0)) return fail("motion_boost must be >= 1 (1: off)");
     if (!(motion_threshold >= 0.0)) return fail("motion_threshold must be >= 0");
+    if (!(motion_max_changed_share >= 0.0 && motion_max_changed_share <= 1.0))
+        return fail("motion_max_changed_share must be in [0, 1]");
     if (!(motion_cell_fraction >= 0.0 && motion_cell_fraction <= 1.0))
         return fail("motion_cell_fraction must be in [0, 1]");
     if (!(min_quality_level >= 0.0 && min_quality_level < 1.0))
@@ -230,18 +232,29 @@ struct KltTracker::Impl {
         // Cells where the image changed since the last frame (a body moving, a surface coming
         // into view) get motion_boost times the share: the bodies that move are what the
         // clustering and the joints need features on, the still background needs only enough.
+        // When most cells changed, the camera moved (or the light changed): the change says
+        // nothing about which parts move, and boosting every cell would only multiply the
+        // features, and the clustering's cost with their square.
         std::vector<double> share(static_cast<size_t>(g * g), 1.0);
         if (config.motion_boost > 1.0 && !prev_grey.empty() && g > 1) {
             cv::Mat changed;
             cv::absdiff(cur_grey, prev_grey, changed);
             cv::threshold(changed, changed, config.motion_threshold, 255, cv::THRESH_BINARY);
+            int usable_cells = 0, changed_cells = 0;
             for (int gy = 0; gy < g; ++gy)
                 for (int gx = 0; gx < g; ++gx) {
+                    const size_t c = static_cast<size_t>(gy * g + gx);
+                    if (quota[c] <= 0.0) continue;
+                    ++usable_cells;
                     const cv::Rect cell = cell_rect(gx, gy);
                     if (cv::countNonZero(changed(cell)) >
-                        config.motion_cell_fraction * static_cast<double>(cell.area()))
-                        share[static_cast<size_t>(gy * g + gx)] = config.motion_boost;
+                        config.motion_cell_fraction * static_cast<double>(cell.area())) {
+                        share[c] = config.motion_boost;
+                        ++changed_cells;
+                    }
                 }
+            if (changed_cells > config.motion_max_changed_share * usable_cells)
+                std::fill(share.begin(), share.end(), 1.0);
         }
         std::vector<int> alive(static_cast<size_t>(g * g), 0);
         for (int id : active)

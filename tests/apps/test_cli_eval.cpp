@@ -169,8 +169,8 @@ TEST(CliEval, SeparationStudyDefaultSeparatesAfterOneCentimetre) {
     EXPECT_NE(bad.err.find("epsilon_motion"), std::string::npos) << bad.err;
 }
 
-// A suite run with another cluster share says so in its markdown and its JSON; the default
-// run says nothing of it.
+// A suite run with other pipeline settings says so in its markdown and its JSON; the default
+// run says nothing of them.
 TEST(CliEval, SuiteWithAnotherClusterShareSaysSo) {
     test::TempDir dir;  // no data folder: the logs case cannot run, the outputs are written
     const auto r =
@@ -179,6 +179,23 @@ TEST(CliEval, SuiteWithAnotherClusterShareSaysSo) {
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_EQ(r.out.rfind("Pipeline with --min-cluster-fraction 0.01\n", 0), 0u) << r.out;
     EXPECT_EQ(nlohmann::json::parse(test::read_text(dir / "s.json"))["min_cluster_fraction"], 0.01);
+    const auto three = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
+                                      "--min-cluster-fraction", "0.01", "--klt-window", "11",
+                                      "--motion-boost", "1", "--json", (dir / "t.json").string()});
+    EXPECT_EQ(three.exit_code, 1) << three.err;
+    EXPECT_EQ(
+        three.out.rfind(
+            "Pipeline with --min-cluster-fraction 0.01 --klt-window 11 --motion-boost 1\n", 0),
+        0u)
+        << three.out;
+    const nlohmann::json t = nlohmann::json::parse(test::read_text(dir / "t.json"));
+    EXPECT_EQ(t["klt_window"], 11);
+    EXPECT_EQ(t["motion_boost"], 1.0);
+    const auto bad = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
+                                    "--motion-boost", "0.5", "--json", (dir / "b.json").string()});
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.err.find("motion_boost must be >= 1"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "b.json"));
     const auto d = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
                                   "--json", (dir / "d.json").string()});
     EXPECT_EQ(d.out.find("min-cluster-fraction"), std::string::npos) << d.out;

@@ -171,7 +171,7 @@ TEST(CliRun, OverlayVideoHoldsTheOverlayOfEveryFrame) {
 // while it has poses. It has none after it turns edge-on (frame 35 of 60: every feature of its
 // is lost there, and those found on it afterwards are not joined to it); its value is unknown
 // from there, where the last one used to be held (RMSE 3.6 deg over 60 frames, up to 10 deg
-// off; measured now 0.21 deg over 35).
+// off; measured now 0.14 deg over 35).
 TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
     Scene& door = simulated("door");
     const DefaultRun& r = default_run(door);
@@ -287,45 +287,55 @@ void expect_hinge_within(Scene& scene, const char* label, double max_angle_deg,
 
 // The box's lid rises into view a few features at a time behind the arm (seed 3: three of
 // them by frame 30, 25 by frame 45). The lid's poses start where six are seen and the frames
-// before are fitted backwards; its hinge then meets the target (2 deg, 1 cm; measured 0.45
-// deg, 1.3 mm). Before, the chain started on the first three points had a pose in 1 of 60
-// frames and the circles gave 2.1 deg, 14 mm.
+// before are fitted backwards; its hinge then meets the target (2 deg, 1 cm; measured 0.71
+// deg, 3.3 mm; 0.45 deg, 1.3 mm without the motion boost). Before, the chain started on the first
+// three points had a pose in 1 of 60 frames and the circles gave 2.1 deg, 14 mm.
 TEST(CliRun, OccludedBoxLidSeenLateHingeWithinTarget) {
     expect_hinge_within(simulated("box_occluded", 3), "box lid (seed 3)", 2.0, 0.01);
 }
 
-// The PartNet microwave at seed 5: its door has few long tracks, and seven features near its
-// hinge or edge (windows that slipped along the edge: still for a while, then dragged along)
-// joined it. The poses leaned toward them and tilted the hinge by 9.0 deg (6.9 mm); the
-// check against the fitted joint leaves them out in two passes (five, then two), and the
-// hinge meets the target (measured 1.14 deg, 1.1 mm). The check off gives the tilt back,
-// the oracle that this test can fail, and so does the check with no pass
-// (--max-joint-check-passes 0).
+// The PartNet microwave at seed 5. Tracked without the motion boost (--motion-boost 1), its
+// door has few long tracks, and seven features near its hinge or edge (windows that slipped
+// along the edge: still for a while, then dragged along) joined it. The poses leaned toward
+// them and tilted the hinge by 9.0 deg (6.9 mm); the check against the fitted joint leaves
+// them out in two passes (five, then two), and the hinge meets the target (measured 1.14 deg,
+// 1.1 mm). The check off gives the tilt back, the oracle that this test can fail, and so does
+// the check with no pass (--max-joint-check-passes 0). With the boost (the default) the door
+// carries more tracks of its own and its hinge is within the target (measured 0.27 deg,
+// 0.6 mm) with or without the check.
 TEST(CliRun, MicrowaveDoorFeaturesOffTheHingeLeftOutHingeWithinTarget) {
     ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Microwave/7119/mobility.urdf");
     Scene& microwave = simulated("microwave", 5);
     expect_hinge_within(microwave, "microwave door (seed 5)", 2.0, 0.01, 1);
+    const auto door_hinge = [&](const std::string& name, std::vector<std::string> options) {
+        const fs::path out = microwave.dir / name;
+        std::vector<std::string> args{
+            "run", microwave.seq.string(), "--out", out.string(), "--overlay-every",
+            "0",   "--motion-boost",       "1"};
+        args.insert(args.end(), options.begin(), options.end());
+        const auto r = run_cli(args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        const nlohmann::json j = eval_run(out, microwave.seq);
+        for (const auto& joint : j["joints"])
+            if (joint["child"] == 1) return joint;
+        return nlohmann::json();
+    };
+    const nlohmann::json checked = door_hinge("no_boost", {});
+    ASSERT_EQ(checked["estimated_type"], "revolute") << checked.dump();
+    EXPECT_LT(checked["axis_angle_error_deg"].get<double>(), 2.0);
+    EXPECT_LT(checked["axis_position_error_m"].get<double>(), 0.01);
     for (const auto& [option, value] :
          {std::pair{"--min-joint-inlier-share", "0"}, std::pair{"--max-joint-check-passes", "0"}}) {
-        const fs::path off = microwave.dir / ("check_off_" + std::string(option).substr(2));
-        const auto r = run_cli({"run", microwave.seq.string(), "--out", off.string(),
-                                "--overlay-every", "0", option, value});
-        ASSERT_EQ(r.exit_code, 0) << r.err;
-        const nlohmann::json j = eval_run(off, microwave.seq);
-        int compared = 0;
-        for (const auto& joint : j["joints"]) {
-            if (joint["child"] != 1) continue;
-            ASSERT_EQ(joint["estimated_type"], "revolute") << j.dump();
-            EXPECT_GT(joint["axis_angle_error_deg"].get<double>(), 2.0) << option;
-            ++compared;
-        }
-        EXPECT_EQ(compared, 1) << option;
+        const nlohmann::json joint =
+            door_hinge("check_off_" + std::string(option).substr(2), {option, value});
+        ASSERT_EQ(joint["estimated_type"], "revolute") << joint.dump();
+        EXPECT_GT(joint["axis_angle_error_deg"].get<double>(), 2.0) << option;
     }
 }
 
 // The laptop: a dark, weakly textured lid of 16-20 features, most of them detected only once
-// it rises. Within the target since the 9 px Lucas-Kanade window (measured 1.30 deg, 2.6 mm;
-// with 21 px 4.0 deg and 11.8 mm at this seed).
+// it rises. Within the target since the 9 px Lucas-Kanade window (measured 1.50 deg, 0.2 mm;
+// 1.30 deg, 2.6 mm without the motion boost; with 21 px 4.0 deg and 11.8 mm at this seed).
 TEST(CliRun, LaptopLidIsRevoluteNearItsHinge) {
     expect_hinge_within(simulated("laptop"), "laptop lid", 2.0, 0.01);
 }
@@ -355,17 +365,19 @@ TEST(CliRun, LaptopBasePushedAndTurnedIsFree) {
     EXPECT_EQ(base_type(eval_run(off, laptop.seq)), "revolute");
 }
 
-// The laptop tracked with an 11 px window: the lid's joint to the table comes within the root
-// preference of its joint to the base (KinematicsConfig::root_preference), so the tree hangs it
-// from the table, and the free-motion test then types both the base's and the lid's joints to
-// the table disconnected. Chosen again without those free pairs (KinematicsConfig::free_pairs)
-// the lid hangs from the base by its hinge (measured 1.58 deg, 7.4 mm), the base stays free.
-// The oracle is the truth: the lid's hinge, missing before the second choice.
+// The laptop tracked with an 11 px window and without the motion boost: the lid's joint to the
+// table comes within the root preference of its joint to the base
+// (KinematicsConfig::root_preference), so the tree hangs it from the table, and the free-motion
+// test then types both the base's and the lid's joints to the table disconnected. Chosen again
+// without those free pairs (KinematicsConfig::free_pairs) the lid hangs from the base by its hinge
+// (measured 1.58 deg, 7.4 mm), the base stays free. The oracle is the truth: the lid's hinge,
+// missing before the second choice. (With the boost the lid has more tracks, and the first choice
+// already hangs it from the base.)
 TEST(CliRun, LidWhoseJointToTheTableIsFreeHangsFromItsBase) {
     Scene& laptop = simulated("laptop");
     const fs::path out = laptop.dir / "window11";
     const auto r = run_cli({"run", laptop.seq.string(), "--out", out.string(), "--overlay-every",
-                            "0", "--klt-window", "11"});
+                            "0", "--klt-window", "11", "--motion-boost", "1"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("1 of them hung from another moving body instead"), std::string::npos)
         << r.out;
@@ -393,9 +405,9 @@ Eigen::Vector3d travel_direction(const KinematicModel& truth, int b) {
 
 // The truck pushed along the table (a free body in the truth) and the book slid before its
 // cover opens: each is found as a moving body that slides along the true direction of travel
-// (a straight push is a prismatic joint to the data). The truck's wheels are not separated yet
-// (BENCHMARK.md: their dark faces give 4-8 tracks, fewer than a body needs); the book's cover
-// is a small body of its own (ClusterShareDecidesWhetherTheBookCoverIsABody).
+// (a straight push is a prismatic joint to the data). The truck's rear wheel is a body of its
+// own (TrucksRearWheelIsAHingeOnItsBody), the book's cover too
+// (ClusterShareDecidesWhetherTheBookCoverIsABody).
 TEST(CliRun, PushedTruckAndSlidBookMoveAlongTheirTrueDirection) {
     for (const char* name : {"truck", "book"}) {
         Scene& scene = simulated(name);
@@ -412,22 +424,84 @@ TEST(CliRun, PushedTruckAndSlidBookMoveAlongTheirTrueDirection) {
     }
 }
 
+// The truck's rear wheel: 4 cm in radius, dark, rolling at 7.2 deg per frame. With the motion
+// boost (the default) its face gets tracks enough to be a body, hinged on the truck's body
+// within the target (measured 0.94 deg, 0.5 mm), and its pose chain, no longer stopped by the
+// continuity gate before it has a velocity, gives its angle over 7 rad (value RMSE measured
+// 1.9 deg). With --motion-boost 1 it gets 4-8 tracks at a time and is missing: the oracle that
+// the test can fail. (The front wheel is missing either way at this seed.)
+TEST(CliRun, TrucksRearWheelIsAHingeOnItsBody) {
+    Scene& truck = simulated("truck");
+    const auto rear_wheel = [](const nlohmann::json& j) {
+        for (const auto& joint : j["joints"])
+            if (joint["child"] == 3) return joint;
+        return nlohmann::json();
+    };
+    const nlohmann::json wheel = rear_wheel(eval_default_run(truck));
+    ASSERT_EQ(wheel["estimated_type"], "revolute") << wheel.dump();
+    EXPECT_EQ(wheel["parent"], 1);
+    EXPECT_LT(wheel["axis_angle_error_deg"].get<double>(), 2.0);
+    EXPECT_LT(wheel["axis_position_error_m"].get<double>(), 0.01);
+    EXPECT_LT(wheel["value_rmse"].get<double>(), 5.0) << wheel.dump();  // [deg]
+
+    const fs::path out = truck.dir / "no_boost";
+    const auto r = run_cli({"run", truck.seq.string(), "--out", out.string(), "--overlay-every",
+                            "0", "--motion-boost", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json missing = rear_wheel(eval_run(out, truck.seq));
+    ASSERT_FALSE(missing.is_null());
+    EXPECT_TRUE(missing["estimated_type"].is_null()) << missing.dump();
+}
+
+// The PartNet microwave at seed 1, 45 frames, twice the default noise: the check against the
+// joints finds six features off them, four of the door's and two of the turntable's (18
+// features). Left out, the turntable's joint becomes prismatic, so the pass changed the tree;
+// tried again with the turntable's features kept, it leaves out the door's four and the tree
+// stands: the door's hinge within the target (measured 0.16 deg, 0.3 mm; 3.3 deg, 3.8 mm when
+// the whole pass was undone) and the turntable's too (0.50 deg, 5.9 mm).
+TEST(CliRun, ACheckPassThatChangesOneJointStillCleansTheOthers) {
+    ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Microwave/7119/mobility.urdf");
+    TempDir dir;
+    const auto sim = run_cli({"simulate", "microwave", "--out", (dir / "seq").string(), "--seed",
+                              "1", "--noise", "2", "--frames", "45"});
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+    const auto r = run_cli(
+        {"run", (dir / "seq").string(), "--out", (dir / "res").string(), "--overlay-every", "0"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("4 features left out as their body's joint did not explain them"),
+              std::string::npos)
+        << r.out;
+    const nlohmann::json j = eval_run(dir / "res", dir / "seq");
+    int hinges = 0;
+    for (const auto& joint : j["joints"]) {
+        if (joint["true_type"] != "revolute") continue;
+        ASSERT_EQ(joint["estimated_type"], "revolute") << joint.dump();
+        EXPECT_LT(joint["axis_angle_error_deg"].get<double>(), 2.0) << joint.dump();
+        EXPECT_LT(joint["axis_position_error_m"].get<double>(), 0.01) << joint.dump();
+        ++hinges;
+    }
+    EXPECT_EQ(hinges, 2);
+}
+
 // The book at seed 5: the cover's features are lost as it turns edge-on, but a few near the
 // hinge are tracked to the end, and the fit takes the trajectories against the third longest,
 // so that the cover hinges on the slid book rather than on the table. Within the target
-// (measured 0.52 deg, 0.4 mm with the 9 px window; 0.86 deg, 2.0 mm with 21 px). At seeds 1
-// and 3: 0.9 deg / 10.8 mm and 1.3 deg / 6.0 mm; seeds 2 and 4 find no cover (seed 4 did with
-// 21 px: 2.1 deg, 7.1 mm).
+// (measured 1.05 deg, 2.0 mm; without the motion boost 0.52 deg, 0.4 mm; 0.86 deg, 2.0 mm with
+// the 21 px window). At seeds 1, 3 and 4: 1.3 deg / 9.2 mm, 0.5 deg / 10.1 mm and 2.0 deg /
+// 11.7 mm (without the boost 0.9 deg / 10.8 mm, 1.3 deg / 6.0 mm and none); seed 2 finds no
+// cover.
 TEST(CliRun, BookCoverHingesOnTheSlidBook) {
     expect_hinge_within(simulated("book", 5), "book cover (seed 5)", 2.0, 0.01, 2);
 }
 
-// The book at seed 1: the cover is a small cluster among the scene's 500-odd usable features.
-// The cluster share before (3 %) dropped it and the run had no hinge; the default 2 % keeps it
-// and the hinge is found (stated bounds, not the target: measured 0.90 deg, 10.8 mm);
-// --min-cluster-fraction 0.01 meets the target (measured 0.33 deg, 5.3 mm), and no moving body
-// in its model has fewer than --min-cluster-size (5) features (with the 21 px window, two of
-// two features each were left there and dropped: pipeline::drop_small_bodies).
+// The book at seed 1, tracked without the motion boost (--motion-boost 1): the cover is a small
+// cluster among the scene's 500-odd usable features. The cluster share before (3 %) dropped it
+// and the run had no hinge; 2 % keeps it and the hinge is found (stated bounds, not the target:
+// measured 0.90 deg, 10.8 mm); --min-cluster-fraction 0.01 meets the target (measured 0.33 deg,
+// 5.3 mm), and no moving body in its model has fewer than --min-cluster-size (5) features
+// (with the 21 px window, two of two features each were left there and dropped:
+// pipeline::drop_small_bodies). With the boost (the default) the cover has tracks enough for
+// any of the three shares, and its hinge meets the target (measured 1.28 deg, 9.2 mm).
 TEST(CliRun, ClusterShareDecidesWhetherTheBookCoverIsABody) {
     Scene& book = simulated("book");
     const auto hinge_of = [](const nlohmann::json& j) {
@@ -438,7 +512,7 @@ TEST(CliRun, ClusterShareDecidesWhetherTheBookCoverIsABody) {
     const auto run_with = [&](const char* share) {
         const fs::path out = book.dir / ("cluster_share_" + std::string(share));
         const auto r = run_cli({"run", book.seq.string(), "--out", out.string(), "--overlay-every",
-                                "0", "--min-cluster-fraction", share});
+                                "0", "--min-cluster-fraction", share, "--motion-boost", "1"});
         EXPECT_EQ(r.exit_code, 0) << r.err;
         return std::pair{r, out};
     };
@@ -447,10 +521,16 @@ TEST(CliRun, ClusterShareDecidesWhetherTheBookCoverIsABody) {
     ASSERT_FALSE(none.is_null());
     EXPECT_TRUE(none["estimated_type"].is_null()) << none.dump();
 
-    const nlohmann::json by_default = hinge_of(eval_default_run(book));
-    ASSERT_EQ(by_default["estimated_type"], "revolute") << by_default.dump();
-    EXPECT_LT(by_default["axis_angle_error_deg"].get<double>(), 2.0);
-    EXPECT_LT(by_default["axis_position_error_m"].get<double>(), 0.015);
+    const auto [middle, middle_dir] = run_with("0.02");
+    const nlohmann::json found = hinge_of(eval_run(middle_dir, book.seq));
+    ASSERT_EQ(found["estimated_type"], "revolute") << found.dump();
+    EXPECT_LT(found["axis_angle_error_deg"].get<double>(), 2.0);
+    EXPECT_LT(found["axis_position_error_m"].get<double>(), 0.015);
+
+    const nlohmann::json boosted = hinge_of(eval_default_run(book));
+    ASSERT_EQ(boosted["estimated_type"], "revolute") << boosted.dump();
+    EXPECT_LT(boosted["axis_angle_error_deg"].get<double>(), 2.0);
+    EXPECT_LT(boosted["axis_position_error_m"].get<double>(), 0.01);
 
     const auto [low, low_dir] = run_with("0.01");
     const KinematicModel m = io::read_model_json(low_dir / "model.json");
@@ -606,7 +686,8 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
           std::tuple{"--min-feature-inlier-share", "1.5", "min_feature_inlier_share"},
           std::tuple{"--min-joint-inlier-share", "-0.2", "joint_check: min_share"},
           std::tuple{"--max-joint-check-passes", "-1", "max_joint_check_passes"},
-          std::tuple{"--min-piece-explained-share", "1.2", "min_piece_explained_share"}}) {
+          std::tuple{"--min-piece-explained-share", "1.2", "min_piece_explained_share"},
+          std::tuple{"--motion-boost", "0.5", "motion_boost must be >= 1"}}) {
         r = run_cli(
             {"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), option, value});
         EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;

@@ -190,12 +190,12 @@ TEST(KltTracker, SurfaceComingIntoViewGetsFeatures) {
 }
 
 // With motion_boost, the cells where the image changed since the last frame get a larger share:
-// after the right half of the image is replaced, more new features start there than without.
+// after the right third of the image is replaced, more new features start there than without.
 TEST(KltTracker, MotionBoostPutsMoreFeaturesWhereTheImageChanged) {
     PinholeCamera cam;
     const cv::Mat first = random_texture(cam.width, cam.height, 8);
     cv::Mat second = first.clone();
-    const cv::Rect right(cam.width / 2, 0, cam.width / 2, cam.height);
+    const cv::Rect right(cam.width * 2 / 3, 0, cam.width - cam.width * 2 / 3, cam.height);
     random_texture(right.width, right.height, 9).copyTo(second(right));
     const auto right_features = [&](double boost) {
         tracking::KltConfig cfg;
@@ -207,6 +207,32 @@ TEST(KltTracker, MotionBoostPutsMoreFeaturesWhereTheImageChanged) {
         return features_inside(t, right);
     };
     EXPECT_GT(right_features(3.0), right_features(1.0) * 3 / 2);
+}
+
+// When most of the image changed (here all of it: the camera turned), no cell is boosted: the
+// tracks are those without the boost, feature for feature.
+TEST(KltTracker, MotionBoostLeavesAMovingCameraAlone) {
+    PinholeCamera cam;
+    const cv::Mat tex = random_texture(cam.width + 40, cam.height, 8);
+    const auto run = [&](double boost) {
+        tracking::KltConfig cfg;
+        cfg.motion_boost = boost;
+        cfg.redetect_interval = 1;
+        tracking::KltTracker t(cam, cfg);
+        for (int k = 0; k < 4; ++k)
+            t.add_frame(make_frame(k, tex(cv::Rect(6 * k, 0, cam.width, cam.height)).clone()));
+        return t.tracks();
+    };
+    const FeatureTracks plain = run(1.0), boosted = run(4.0);
+    ASSERT_GT(plain.num_features(), 100);
+    ASSERT_EQ(boosted.num_features(), plain.num_features());
+    for (int f = 0; f < plain.num_features(); ++f)
+        for (int t = 0; t < plain.num_frames(); ++t) {
+            ASSERT_EQ(boosted.at(f, t).seen, plain.at(f, t).seen) << f << " " << t;
+            if (plain.at(f, t).seen) {
+                ASSERT_EQ(boosted.at(f, t).pixel, plain.at(f, t).pixel) << f << " " << t;
+            }
+        }
 }
 
 TEST(KltTracker, RejectsInvalidConfig) {

@@ -27,10 +27,17 @@ struct KltConfig {
     /// With a grid: cells where more than motion_cell_fraction of the pixels changed by more
     /// than motion_threshold grey levels since the last frame get motion_boost times their
     /// share of max_features (1 = off), so moving bodies carry more features than the
-    /// background; the total may then exceed max_features.
-    double motion_boost = 1.0;
+    /// background (Katz 2013 perceives what the robot's push moves; small parts need the
+    /// features most); the total may then exceed max_features. Over the simulated suite 4
+    /// against 1 typed 67 of its 116 true revolute joints revolute (was 51), 63 of them within
+    /// 2 deg / 1 cm (was 50): the microwave's turntable, wheels of the truck, PartNet lids
+    /// and doors (BENCHMARK.md, "More corners where the image changed").
+    double motion_boost = 4.0;
     double motion_threshold = 25.0;      ///< [grey levels]
     double motion_cell_fraction = 0.02;
+    /// More than this share of the cells changed: the camera moved or the light changed, and
+    /// no cell is boosted (every cell would be, multiplying the features for nothing).
+    double motion_max_changed_share = 0.5;
     /// [px] Lucas-Kanade window. Small: a window that straddles a depth edge is dragged along
     /// by the nearer surface, and one on a turning surface is foreshortened across its width,
     /// so its centre drifts over the surface; both grow with the window. Over the simulated
