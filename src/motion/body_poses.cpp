@@ -73,17 +73,16 @@ void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
         // turning faster than its angle per frame (a wheel rolling at 7 deg per frame lost its
         // chain at its second frame), and no gate at all let a lid seen on a few features jump
         // by 27 deg at its fourth frame and stay there.
-        constexpr int kVelocityBaseline = 5;
-        constexpr double kWidthWithoutVelocity = 2.0;
-        int t0 = -1;
-        if (!valid_frames.empty())
+        if (config.continuity_angle > 0.0 && !valid_frames.empty()) {
+            constexpr int kVelocityBaseline = 5;
+            constexpr double kWidthWithoutVelocity = 2.0;
+            const int t1 = valid_frames.back();
+            int t0 = -1;
             for (auto it = valid_frames.rbegin(); it != valid_frames.rend(); ++it)
-                if (std::abs(valid_frames.back() - *it) >= kVelocityBaseline) {
+                if (std::abs(t1 - *it) >= kVelocityBaseline) {
                     t0 = *it;
                     break;
                 }
-        if (config.continuity_angle > 0.0 && !valid_frames.empty()) {
-            const int t1 = valid_frames.back();
             const Pose& T1 = traj.T_camera_body[static_cast<size_t>(t1)];
             const Pose predicted =
                 t0 >= 0 ? interpolate(traj.T_camera_body[static_cast<size_t>(t0)], T1,
