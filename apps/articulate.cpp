@@ -44,7 +44,7 @@ void add_pipeline_tuning(CLI::App* cmd, PipelineTuning& tuning, const std::strin
                     prefix +
                         "grid cells where the image changed since the last frame get this many "
                         "times their share of new corners, so that moving parts carry more "
-                        "features (default 4; 1: off)");
+                        "features (default 4; 1: off; at most 100)");
 }
 
 /// --colour-topic / --depth-topic: a ROS bag's topics instead of the ones the reader chooses.

@@ -42,7 +42,8 @@ bool KltConfig::is_valid(std::string* why) const {
     };
     if (max_features < 1) return fail("max_features must be >= 1");
     if (!(quality_level > 0.0 && quality_level < 1.0)) return fail("quality_level must be in (0, 1)");
-    if (!(motion_boost >= 1.0)) return fail("motion_boost must be >= 1 (1: off)");
+    if (!(motion_boost >= 1.0 && motion_boost <= 100.0))
+        return fail("motion_boost must be in [1, 100] (1: off)");
     if (!(motion_threshold >= 0.0)) return fail("motion_threshold must be >= 0");
     if (!(motion_max_changed_share >= 0.0 && motion_max_changed_share <= 1.0))
         return fail("motion_max_changed_share must be in [0, 1]");

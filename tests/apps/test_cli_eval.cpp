@@ -194,7 +194,7 @@ TEST(CliEval, SuiteWithAnotherClusterShareSaysSo) {
     const auto bad = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
                                     "--motion-boost", "0.5", "--json", (dir / "b.json").string()});
     EXPECT_EQ(bad.exit_code, 2);
-    EXPECT_NE(bad.err.find("motion_boost must be >= 1"), std::string::npos) << bad.err;
+    EXPECT_NE(bad.err.find("motion_boost must be in [1, 100]"), std::string::npos) << bad.err;
     EXPECT_FALSE(fs::exists(dir / "b.json"));
     const auto d = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
                                   "--json", (dir / "d.json").string()});

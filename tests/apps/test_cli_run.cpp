@@ -687,7 +687,8 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
           std::tuple{"--min-joint-inlier-share", "-0.2", "joint_check: min_share"},
           std::tuple{"--max-joint-check-passes", "-1", "max_joint_check_passes"},
           std::tuple{"--min-piece-explained-share", "1.2", "min_piece_explained_share"},
-          std::tuple{"--motion-boost", "0.5", "motion_boost must be >= 1"}}) {
+          std::tuple{"--motion-boost", "0.5", "motion_boost must be in [1, 100]"},
+          std::tuple{"--motion-boost", "inf", "motion_boost must be in [1, 100]"}}) {
         r = run_cli(
             {"run", (dir / "rgb_only").string(), "--out", (dir / "res").string(), option, value});
         EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;

@@ -1,8 +1,9 @@
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "articulate/tracking/klt_tracker.hpp"
 #include "synthetic_images.hpp"
@@ -242,6 +243,12 @@ TEST(KltTracker, RejectsInvalidConfig) {
     EXPECT_FALSE(cfg.is_valid(&why));
     EXPECT_NE(why.find("forward_backward"), std::string::npos);
     EXPECT_THROW(tracking::KltTracker(PinholeCamera{}, cfg), std::invalid_argument);
+    for (const double boost : {0.5, std::numeric_limits<double>::infinity(), std::nan("")}) {
+        tracking::KltConfig b;
+        b.motion_boost = boost;
+        EXPECT_FALSE(b.is_valid(&why)) << boost;
+        EXPECT_NE(why.find("motion_boost must be in [1, 100]"), std::string::npos) << why;
+    }
 }
 
 // Oracle: the same sequence tracked without trimming. A texture shifts by 1.5 px per frame for
