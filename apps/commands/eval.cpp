@@ -5,7 +5,6 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "articulate/core/error.hpp"
 #include "articulate/eval/model_evaluation.hpp"

@@ -186,15 +186,17 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, const FeatureTrac
     return merges;
 }
 
-/// The same parent and joint type for every child.
-bool same_tree(const KinematicModel& a, const KinematicModel& b) {
-    if (a.joints.size() != b.joints.size()) return false;
-    for (const Joint& j : a.joints) {
-        const auto k = std::find_if(b.joints.begin(), b.joints.end(),
-                                    [&](const Joint& x) { return x.child == j.child; });
-        if (k == b.joints.end() || k->parent != j.parent || k->type != j.type) return false;
-    }
-    return true;
+/// The joint whose child is `child`, or null.
+const Joint* joint_of(const KinematicModel& m, int child) {
+    for (const Joint& j : m.joints)
+        if (j.child == child) return &j;
+    return nullptr;
+}
+
+/// Whether `other` hangs j's child from another parent, by another joint type, or not at all.
+bool moved_in(const Joint& j, const KinematicModel& other) {
+    const Joint* k = joint_of(other, j.child);
+    return !k || k->parent != j.parent || k->type != j.type;
 }
 
 /// The children (by body id, of num_bodies) whose parent or joint type differs between a and b,
@@ -203,17 +205,20 @@ std::vector<char> changed_children(const KinematicModel& a, const KinematicModel
                                    int num_bodies) {
     std::vector<char> changed(static_cast<size_t>(num_bodies), 0);
     const auto mark = [&](const KinematicModel& x, const KinematicModel& y) {
-        for (const Joint& j : x.joints) {
-            const auto k = std::find_if(y.joints.begin(), y.joints.end(),
-                                        [&](const Joint& z) { return z.child == j.child; });
-            if ((k == y.joints.end() || k->parent != j.parent || k->type != j.type) &&
-                j.child >= 0 && j.child < num_bodies)
+        for (const Joint& j : x.joints)
+            if (moved_in(j, y) && j.child >= 0 && j.child < num_bodies)
                 changed[static_cast<size_t>(j.child)] = 1;
-        }
     };
     mark(a, b);
     mark(b, a);
     return changed;
+}
+
+/// The same parent and joint type for every child.
+bool same_tree(const KinematicModel& a, const KinematicModel& b) {
+    if (a.joints.size() != b.joints.size()) return false;
+    return std::none_of(a.joints.begin(), a.joints.end(),
+                        [&](const Joint& j) { return moved_in(j, b); });
 }
 
 /// Whether `after` explains the labelled features judged by both checks better than `before`:
@@ -257,11 +262,6 @@ int rehang_free_children(const FeatureTracks& tracks, const std::vector<int>& la
     kinematics::KinematicsResult next =
         kinematics::estimate_kinematics(tracks, labels, poses.T_camera_body, again);
     if (!next.ok) return 0;
-    const auto joint_of = [](const KinematicModel& m, int child) -> const Joint* {
-        for (const Joint& j : m.joints)
-            if (j.child == child) return &j;
-        return nullptr;
-    };
     std::vector<int> rehung_children;
     for (const auto& [parent, child] : again.free_pairs) {
         const Joint* now = joint_of(next.model, child);
