@@ -38,7 +38,7 @@ void add_pipeline_tuning(CLI::App* cmd, PipelineTuning& tuning, const std::strin
     cmd->add_option("--min-cluster-fraction", tuning.min_cluster_fraction,
                     prefix +
                         "smallest cluster kept as a body, as a share of the features seen in "
-                        "enough frames (default 0.02; lower finds small parts in a richly "
+                        "enough frames (default 0.01; lower finds small parts in a richly "
                         "textured scene, and more spurious bodies)");
     cmd->add_option("--motion-boost", tuning.motion_boost,
                     prefix +
@@ -128,7 +128,7 @@ void add_run(CLI::App& app, Action& action) {
     cmd->add_option("--keyframe-interval", opts->keyframe_interval,
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,
-                    "smallest cluster kept as a body (default 5)");
+                    "smallest cluster kept as a body, in features (default 8)");
     add_pipeline_tuning(cmd, opts->tuning, "");
     cmd->add_option("--smoothing", opts->smoothing_half_window,
                     "smooth 3-D points over +-n frames (local line) before clustering "

@@ -162,6 +162,10 @@ bool KinematicsConfig::is_valid(std::string* why) const {
         if (why) *why = "root_preference must lie in [0, 1] (1: no preference)";
         return false;
     }
+    if (!(min_parent_share >= 0.0 && min_parent_share < 1.0)) {
+        if (why) *why = "min_parent_share must lie in [0, 1)";
+        return false;
+    }
     return true;
 }
 
@@ -259,6 +263,13 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
                 weight[static_cast<size_t>(a * B + b)] = weight[static_cast<size_t>(b * B + a)] =
                     connected_weight(fit_pair(a, b));
 
+    // Small bodies are leaves (KinematicsConfig::min_parent_share).
+    size_t labelled = 0;
+    for (const auto& m : members) labelled += m.size();
+    const auto can_parent = [&](int b) {
+        return b == 0 || static_cast<double>(members[static_cast<size_t>(b)].size()) >=
+                             config.min_parent_share * static_cast<double>(labelled);
+    };
     // Prim's maximum spanning tree from body 0 (Katz 2013 Sec. IV-E); a body nothing connects to
     // hangs from body 0 by a disconnected joint, and its own component grows from it.
     std::vector<bool> in_tree(static_cast<size_t>(B), false);
@@ -267,7 +278,7 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
         int best_u = -1, best_v = -1;
         double best_w = -std::numeric_limits<double>::infinity();
         for (int u = 0; u < B; ++u) {
-            if (!in_tree[static_cast<size_t>(u)]) continue;
+            if (!in_tree[static_cast<size_t>(u)] || !can_parent(u)) continue;
             for (int v = 0; v < B; ++v)
                 if (!in_tree[static_cast<size_t>(v)] &&
                     weight[static_cast<size_t>(u * B + v)] > best_w) {

@@ -4,8 +4,9 @@
 
 #include <algorithm>
 #include <array>
-
+#include <limits>
 #include <random>
+#include <string>
 
 #include "articulate/kinematics/kinematic_structure.hpp"
 #include "articulate/motion/body_poses.hpp"
@@ -80,6 +81,17 @@ const Joint* joint_of(const KinematicModel& m, int child) {
     for (const Joint& j : m.joints)
         if (j.child == child) return &j;
     return nullptr;
+}
+
+/// The joint of `child`, expected to hang from `parent` with `type`; nullptr if it has none.
+const Joint* expect_joint(const KinematicModel& m, int child, int parent, JointType type) {
+    const Joint* j = joint_of(m, child);
+    EXPECT_NE(j, nullptr) << "child " << child;
+    if (j) {
+        EXPECT_EQ(j->parent, parent) << "child " << child;
+        EXPECT_EQ(j->type, type) << "child " << child;
+    }
+    return j;
 }
 
 void check_scene(bool moving_camera) {
@@ -194,6 +206,13 @@ TEST(KinematicStructure, BadInputReportsWhy) {
     const KinematicsResult r2 =
         estimate_kinematics(s.tracks, s.labels, short_traj, KinematicsConfig{});
     EXPECT_FALSE(r2.ok);
+    for (double share : {-0.1, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
+        KinematicsConfig bad;
+        bad.min_parent_share = share;
+        std::string why;
+        EXPECT_FALSE(bad.is_valid(&why)) << share;
+        EXPECT_EQ(why, "min_parent_share must lie in [0, 1)");
+    }
 }
 
 }  // namespace
@@ -204,23 +223,18 @@ namespace {
 
 const Eigen::Vector3d kRail = Eigen::Vector3d(0.1, -0.2, -1.0).normalized();
 
-/// A cabinet (static body 0) with two drawers on parallel rails along kRail, under Kinect
-/// noise: the drawers' openings [m] at sequence fraction s in [0, 1], and whether drawer
-/// feature i (0-24) is seen at s (the static features always are).
-struct DrawerScene {
+/// Features on rigid parts (points at frame 0), part b's points moved by poses(s)[b] at
+/// sequence fraction s in [0, 1]; feature i of part b observed where seen(b, i, s), at
+/// measure(point), frame by frame in feature order.
+struct PartsScene {
     FeatureTracks tracks;
     std::vector<int> labels;
 };
 
-template <class Opening, class Seen>
-DrawerScene drawer_scene(unsigned seed, Opening opening, Seen seen) {
-    const int frames = 60;
-    std::mt19937 rng(seed);
-    const std::vector<std::vector<Eigen::Vector3d>> parts{
-        test::patch({-0.8, -0.6, 2.4}, {1.6, 0, 0}, {0, 1.2, 0.1}, 40, rng),   // static
-        test::patch({-0.3, 0.0, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng),  // upper drawer
-        test::patch({-0.3, 0.3, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng)}; // lower drawer
-    DrawerScene scene;
+template <class Poses, class Seen, class Measure>
+PartsScene parts_scene(const std::vector<std::vector<Eigen::Vector3d>>& parts, int frames,
+                       Poses poses, Seen seen, Measure measure) {
+    PartsScene scene;
     for (size_t b = 0; b < parts.size(); ++b)
         for (size_t i = 0; i < parts[b].size(); ++i) {
             scene.tracks.add_feature();
@@ -229,20 +243,41 @@ DrawerScene drawer_scene(unsigned seed, Opening opening, Seen seen) {
     for (int t = 0; t < frames; ++t) {
         scene.tracks.add_frame();
         const double s = static_cast<double>(t) / (frames - 1);
-        const std::array<double, 2> q = opening(s);
-        const std::vector<Pose, Eigen::aligned_allocator<Pose>> M{
-            Pose::Identity(), test::translation_along(kRail, q[0]),
-            test::translation_along(kRail, q[1])};
+        const std::vector<Pose, Eigen::aligned_allocator<Pose>> M = poses(s);
         int f = 0;
         for (size_t b = 0; b < parts.size(); ++b)
             for (size_t i = 0; i < parts[b].size(); ++i, ++f) {
-                if (b > 0 && !seen(i, s)) continue;
+                if (!seen(b, i, s)) continue;
                 TrackObservation& o = scene.tracks.at(f, t);
                 o.seen = o.has_point = true;
-                o.point = test::kinect_measure(M[b] * parts[b][i], rng).cast<float>();
+                o.point = measure(M[b] * parts[b][i]).template cast<float>();
             }
     }
     return scene;
+}
+
+/// A cabinet (static body 0) with two drawers on parallel rails along kRail, under Kinect
+/// noise: the drawers' openings [m] at sequence fraction s in [0, 1], and whether drawer
+/// feature i (0-24) is seen at s (the static features always are).
+using DrawerScene = PartsScene;
+
+template <class Opening, class Seen>
+DrawerScene drawer_scene(unsigned seed, Opening opening, Seen seen) {
+    std::mt19937 rng(seed);
+    const std::vector<std::vector<Eigen::Vector3d>> parts{
+        test::patch({-0.8, -0.6, 2.4}, {1.6, 0, 0}, {0, 1.2, 0.1}, 40, rng),    // static
+        test::patch({-0.3, 0.0, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng),   // upper drawer
+        test::patch({-0.3, 0.3, 2.0}, {0.4, 0, 0}, {0, 0.12, 0.02}, 25, rng)};  // lower drawer
+    return parts_scene(
+        parts, 60,
+        [&](double s) {
+            const std::array<double, 2> q = opening(s);
+            return std::vector<Pose, Eigen::aligned_allocator<Pose>>{
+                Pose::Identity(), test::translation_along(kRail, q[0]),
+                test::translation_along(kRail, q[1])};
+        },
+        [&](size_t b, size_t i, double s) { return b == 0 || seen(i, s); },
+        [&](const Eigen::Vector3d& x) { return test::kinect_measure(x, rng); });
 }
 
 void expect_both_drawers_on_the_cabinet(const DrawerScene& scene) {
@@ -309,14 +344,9 @@ TEST(KinematicStructure, FreePairIsNoJointAndTheChildTakesItsNextParent) {
     const KinematicsResult r =
         estimate_kinematics(scene.tracks, scene.labels, poses.T_camera_body, config);
     ASSERT_TRUE(r.ok) << r.message;
-    const Joint* first = joint_of(r.model, 1);
-    const Joint* second = joint_of(r.model, 2);
-    ASSERT_NE(first, nullptr);
+    ASSERT_NE(expect_joint(r.model, 1, 0, JointType::Prismatic), nullptr);
+    const Joint* second = expect_joint(r.model, 2, 1, JointType::Prismatic);
     ASSERT_NE(second, nullptr);
-    EXPECT_EQ(first->parent, 0);
-    EXPECT_EQ(first->type, JointType::Prismatic);
-    EXPECT_EQ(second->parent, 1);
-    EXPECT_EQ(second->type, JointType::Prismatic);
     // Under the noise of two bodies' poses (measured 2.2 deg), against 2 deg for one.
     EXPECT_LT(test::axis_angle_deg(second->axis, kRail), 3.0);
     // Its travel against drawer 1 over the sequence: 0.25 m (drawer 1 out, drawer 2 in) at the
@@ -324,6 +354,65 @@ TEST(KinematicStructure, FreePairIsNoJointAndTheChildTakesItsNextParent) {
     ASSERT_EQ(second->values.size(), 60u);
     const auto [lo, hi] = std::minmax_element(second->values.begin(), second->values.end());
     EXPECT_NEAR(*hi - *lo, 0.25, 0.02);
+}
+
+}  // namespace
+}  // namespace articulate::kinematics
+
+namespace articulate::kinematics {
+namespace {
+
+/// A small body (body 1, `small_features` features) sliding 20 cm along y on the static body,
+/// and a large one (body 2, 100 features) turning 60 deg about a y hinge fixed in the small
+/// one: relative to the small body the large one is revolute, relative to the static body it
+/// screws (turns and slides along the axis), which no joint explains. 1 mm noise.
+PartsScene carrier_scene(int small_features) {
+    std::mt19937 rng(3);
+    const std::vector<std::vector<Eigen::Vector3d>> parts{
+        test::patch({-0.8, -0.6, 2.4}, {1.6, 0, 0}, {0, 1.2, 0.1}, 300, rng),             // static
+        test::patch({-0.5, 0.2, 2.0}, {0.3, 0, 0}, {0, 0.2, 0.05}, small_features, rng),  // small
+        test::patch({-0.2, -0.3, 1.9}, {0.4, 0, 0}, {0, 0.4, 0.05}, 100, rng)};           // large
+    const Eigen::Vector3d hinge_axis = Eigen::Vector3d::UnitY(), hinge_point(-0.25, 0.0, 2.0);
+    std::normal_distribution<double> noise(0.0, 0.001);
+    return parts_scene(
+        parts, 40,
+        [&](double s) {
+            const Pose slide = test::translation_along(hinge_axis, 0.2 * s);
+            return std::vector<Pose, Eigen::aligned_allocator<Pose>>{
+                Pose::Identity(), slide,
+                slide * test::rotation_about(hinge_axis, hinge_point, 60.0 * kDeg * s)};
+        },
+        [](size_t, size_t, double) { return true; },
+        [&](const Eigen::Vector3d& x) {
+            return Eigen::Vector3d(x + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+        });
+}
+
+KinematicModel carrier_model(int small_features) {
+    const PartsScene scene = carrier_scene(small_features);
+    const auto poses = motion::estimate_body_poses(scene.tracks, scene.labels, 3, {});
+    const KinematicsResult r =
+        estimate_kinematics(scene.tracks, scene.labels, poses.T_camera_body, {});
+    EXPECT_TRUE(r.ok) << r.message;
+    return r.model;
+}
+
+// A body with under KinematicsConfig::min_parent_share of the labelled features carries no
+// other body: a few features sliding along a laptop's edge on the table would otherwise carry
+// the laptop's base on a "hinge". With 6 features (2 % of the 406 is 8.1) the large body hangs
+// from the static body, disconnected, and the small one is a prismatic joint there (with no
+// share limit it hangs from the small one); with 30 the same motion makes the large body a
+// hinge on the small one, as the scene has it.
+TEST(KinematicStructure, SmallBodyCarriesNoOtherBody) {
+    const KinematicModel small = carrier_model(6);
+    expect_joint(small, 1, 0, JointType::Prismatic);
+    expect_joint(small, 2, 0, JointType::Disconnected);
+
+    const KinematicModel carrier = carrier_model(30);
+    const Joint* hinge = expect_joint(carrier, 2, 1, JointType::Revolute);
+    ASSERT_NE(hinge, nullptr);
+    EXPECT_LT(test::axis_angle_deg(hinge->axis, Eigen::Vector3d::UnitY()),
+              3.0);  // two bodies' noise
 }
 
 }  // namespace

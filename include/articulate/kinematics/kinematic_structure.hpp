@@ -24,6 +24,12 @@ struct KinematicsConfig {
     /// factor over "disconnected") is at least this share of the best parent's: the data of
     /// parallel drawers cannot tell a drawer-in-drawer chain from two drawers in the cabinet.
     double root_preference = 0.9;
+    /// A body with fewer than this share of the labelled features carries no other body in
+    /// the tree (it may hang from one): its poses rest on a few features, and a handful that
+    /// slid along a pushed laptop's edge on the table moved so that the laptop's base was a
+    /// "hinge" on them instead of free on the table. The share at which the clustering kept
+    /// bodies before its limit went down to 1 % (segmentation::GreedyConfig).
+    double min_parent_share = 0.02;
     /// Pairs of bodies (either order) known to move freely against each other: the free-motion
     /// test typed their joint disconnected (apply_free_motion). No connected joint joins them in
     /// the tree, so a child that the root preference hung from the static body, and whose

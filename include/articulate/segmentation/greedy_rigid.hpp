@@ -23,14 +23,21 @@ struct GreedyConfig {
     /// instead of 2.2 cm (docs/eval.md, separation study: the paper's Fig. 3 figure).
     double epsilon_reference_depth = 2.4;  ///< [m]
     double epsilon_min = 0.008;            ///< [m]
-    int min_cluster_size = 5;        ///< smaller clusters are dropped (label -1)
+    /// Smaller clusters are dropped (label -1). 8 against the 5 before: with the 1 % share
+    /// below, the simulated suite's spurious bodies of 5-7 features (the pusher's side of a
+    /// cluttered table, table features dragged along a pushed laptop) go, and no matched body.
+    int min_cluster_size = 8;
     /// ... and so are clusters with fewer than this share of the usable features: with
     /// Kinect noise, groups of badly tracked features (slipping at depth edges) form small
     /// clusters that are not bodies. The share is of the whole scene, so it also drops a small
-    /// part in a richly textured one; 2 % against the 3 % before: over the simulated suite
-    /// PartNet joint types 8 -> 10 of 21 and the book's cover at seed 1 (11 of 513 features),
-    /// for two more unmatched bodies over 101 cases; 1 % gave 25 more (BENCHMARK.md).
-    double min_cluster_fraction = 0.02;
+    /// part in a richly textured one. 1 % (and at least 8 features) against the 2 % before,
+    /// since the motion boost (tracking::KltConfig::motion_boost) gives moving parts their
+    /// features: over the simulated suite a truck wheel of 11-15 features in 6 more joints,
+    /// the cabinet's second drawer (16) typed in 6 more cases, joint types 112 -> 124 of 237, and
+    /// one spurious body fewer; under 2 % a body carries no other one
+    /// (kinematics::KinematicsConfig::min_parent_share). Without the boost 1 % gave 25 more
+    /// spurious bodies than 2 % (BENCHMARK.md).
+    double min_cluster_fraction = 0.01;
     /// A pair seen together in fewer frames says nothing about rigidity: it neither joins nor
     /// separates two features.
     int min_covisible_frames = 5;
