@@ -336,6 +336,25 @@ TEST(CliRun, MicrowaveDoorFeaturesOffTheHingeLeftOutHingeWithinTarget) {
     }
 }
 
+// The PartNet microwave's turntable at seed 5: a small body (11 of the scene's 950-odd usable
+// features), found since the smallest cluster is 1 % of the features instead of 2 %, and
+// hinged on the static body within the target (measured 0.38 deg, 5.2 mm). With
+// --min-cluster-fraction 0.02 (the limit before) its cluster is dropped and the joint missing:
+// the oracle that this test can fail.
+TEST(CliRun, MicrowaveTurntableIsABodyOfItsOwn) {
+    ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Microwave/7119/mobility.urdf");
+    Scene& microwave = simulated("microwave", 5);
+    expect_hinge_within(microwave, "microwave turntable (seed 5)", 2.0, 0.01, 2);
+    const fs::path out = microwave.dir / "cluster_share_0.02";
+    const auto r = run_cli({"run", microwave.seq.string(), "--out", out.string(), "--overlay-every",
+                            "0", "--min-cluster-fraction", "0.02"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const auto& joint : eval_run(out, microwave.seq)["joints"])
+        if (joint["child"] == 2) {
+            EXPECT_TRUE(joint["estimated_type"].is_null()) << joint.dump();
+        }
+}
+
 // The laptop: a dark, weakly textured lid of 16-20 features, most of them detected only once
 // it rises. Within the target since the 9 px Lucas-Kanade window (measured 1.50 deg, 0.2 mm;
 // 1.30 deg, 2.6 mm without the motion boost; with 21 px 4.0 deg and 11.8 mm at this seed).
