@@ -104,6 +104,11 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
             << " moved freely rather than on a hinge (typed disconnected)";
     if (r.num_rehung > 0)
         out << "; " << r.num_rehung << " of them hung from another moving body instead";
+    if (r.num_undetermined_hinges > 0)
+        out << "; " << r.num_undetermined_hinges
+            << (r.num_undetermined_hinges == 1 ? " hinge" : " hinges")
+            << " typed disconnected, its axis undetermined by the trajectories (spread over 15 deg "
+               "or 10 cm)";
     out << "\n";
     out << "bodies: " << r.model.bodies.size() << "\n";
     for (const Body& b : r.model.bodies)

@@ -447,6 +447,11 @@ bool apply_free_motion(JointFitResult& result) {
         result.confidence = result.probabilities[result.type];
         return false;
     }
+    retype_disconnected(result);
+    return true;
+}
+
+void retype_disconnected(JointFitResult& result) {
     result.type = JointType::Disconnected;
     result.confidence = result.probabilities[JointType::Disconnected];
     result.axis_refined = false;
@@ -455,7 +460,6 @@ bool apply_free_motion(JointFitResult& result) {
     result.radius = 0.0;
     result.travel = 0.0;
     result.values.assign(result.values.size(), 0.0);
-    return true;
 }
 
 bool JointFitConfig::is_valid(std::string* why) const {

@@ -166,6 +166,10 @@ bool KinematicsConfig::is_valid(std::string* why) const {
         if (why) *why = "min_parent_share must lie in [0, 1)";
         return false;
     }
+    if (!(max_hinge_axis_std > 0.0) || !(max_hinge_origin_std > 0.0)) {
+        if (why) *why = "max_hinge_axis_std and max_hinge_origin_std must be > 0 (inf: no limit)";
+        return false;
+    }
     return true;
 }
 
@@ -324,18 +328,51 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
     return result;
 }
 
+namespace {
+
+/// The pair fit behind model joint j, or nullptr (no such pair, or a parent without poses).
+JointFitResult* fit_of(KinematicsResult& kin, const Joint& j,
+                       const std::vector<RigidTrajectory>& T_camera_body) {
+    const auto it =
+        std::find(kin.pair_ids.begin(), kin.pair_ids.end(), std::make_pair(j.parent, j.child));
+    if (it == kin.pair_ids.end() || j.parent < 0 ||
+        j.parent >= static_cast<int>(T_camera_body.size()))
+        return nullptr;
+    return &kin.pairs[static_cast<size_t>(it - kin.pair_ids.begin())];
+}
+
+}  // namespace
+
 int apply_free_motion(KinematicsResult& kin, const std::vector<RigidTrajectory>& T_camera_body) {
     int retyped = 0;
     for (Joint& j : kin.model.joints) {
-        const auto it =
-            std::find(kin.pair_ids.begin(), kin.pair_ids.end(), std::make_pair(j.parent, j.child));
-        if (it == kin.pair_ids.end() || j.parent < 0 ||
-            j.parent >= static_cast<int>(T_camera_body.size()))
-            continue;
-        JointFitResult& r = kin.pairs[static_cast<size_t>(it - kin.pair_ids.begin())];
+        JointFitResult* fit = fit_of(kin, j, T_camera_body);
+        if (!fit) continue;
+        JointFitResult& r = *fit;
         if (r.type != j.type || !std::isfinite(r.free_motion_probability)) continue;
         retyped += kinematics::apply_free_motion(r) ? 1 : 0;
         j = to_model_joint(j.parent, j.child, r, T_camera_body[static_cast<size_t>(j.parent)]);
+    }
+    return retyped;
+}
+
+int apply_hinge_spread_limit(KinematicsResult& kin,
+                             const std::vector<RigidTrajectory>& T_camera_body,
+                             const KinematicsConfig& config) {
+    int retyped = 0;
+    for (Joint& j : kin.model.joints) {
+        JointFitResult* fit = fit_of(kin, j, T_camera_body);
+        if (!fit) continue;
+        JointFitResult& r = *fit;
+        // NaN spreads (none computed) compare false and leave the joint alone.
+        if (r.type != JointType::Revolute || j.type != JointType::Revolute ||
+            !(r.axis_std > config.max_hinge_axis_std || r.origin_std > config.max_hinge_origin_std))
+            continue;
+        r.probabilities[JointType::Disconnected] += r.probabilities[JointType::Revolute];
+        r.probabilities[JointType::Revolute] = 0.0;
+        retype_disconnected(r);
+        j = to_model_joint(j.parent, j.child, r, T_camera_body[static_cast<size_t>(j.parent)]);
+        ++retyped;
     }
     return retyped;
 }

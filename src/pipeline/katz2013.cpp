@@ -545,6 +545,9 @@ PipelineResult run_katz2013(io::FrameSource& source, const Katz2013Config& confi
             result.num_rehung = rehang_free_children(result.tracks, result.labels, poses,
                                                      loop_kinematics, types_before, kin);
     }
+    // Last, so that neither the joint check nor the free-motion test sees a hinge it retyped.
+    result.num_undetermined_hinges =
+        kinematics::apply_hinge_spread_limit(kin, poses.T_camera_body, config.kinematics);
     result.model = std::move(kin.model);
     for (const Joint& j : result.model.joints)
         result.articulation_observed = result.articulation_observed || j.type != JointType::Rigid;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <random>
 #include <string>
@@ -181,6 +182,52 @@ TEST(KinematicStructure, KinectNoiseWithinTargets) {
     }
 }
 
+// apply_hinge_spread_limit types a hinge disconnected only when its bootstrap spread passes a
+// limit: the door under Kinect noise spreads far less than the defaults (15 deg, 10 cm) and stays
+// a hinge; with the origin limit at half the spread it measured, it becomes disconnected with
+// the revolute probability moved there, its values cleared, and the drawer is left as it was.
+// Without a spread (hinge_resamples = 0) nothing is retyped.
+TEST(KinematicStructure, HingeWhoseSpreadPassesTheLimitIsTypedDisconnected) {
+    Scene s = make_scene(60, false);
+    std::mt19937 rng(1);
+    for (int f = 0; f < s.tracks.num_features(); ++f)
+        for (int t = 0; t < s.tracks.num_frames(); ++t) {
+            TrackObservation& o = s.tracks.at(f, t);
+            o.point = test::kinect_measure(o.point.cast<double>(), rng).cast<float>();
+        }
+    const auto poses = motion::estimate_body_poses(s.tracks, s.labels, 5, {});
+    KinematicsConfig config;
+    config.joint.hinge_resamples = 32;
+    KinematicsResult r = estimate_kinematics(s.tracks, s.labels, poses.T_camera_body, config);
+    ASSERT_TRUE(r.ok) << r.message;
+    const Joint* door = expect_joint(r.model, 1, 0, JointType::Revolute);
+    ASSERT_NE(door, nullptr);
+    ASSERT_TRUE(std::isfinite(door->origin_std));
+    EXPECT_GT(door->origin_std, 0.0);
+    EXPECT_LT(door->axis_std, config.max_hinge_axis_std);
+    EXPECT_LT(door->origin_std, config.max_hinge_origin_std);
+    KinematicsResult kept = r;
+    EXPECT_EQ(apply_hinge_spread_limit(kept, poses.T_camera_body, config), 0);
+    EXPECT_EQ(joint_of(kept.model, 1)->type, JointType::Revolute);
+
+    KinematicsConfig strict = config;
+    strict.max_hinge_origin_std = 0.5 * door->origin_std;
+    const double p_connected = door->probabilities[JointType::Revolute];
+    EXPECT_EQ(apply_hinge_spread_limit(r, poses.T_camera_body, strict), 1);
+    const Joint* now = expect_joint(r.model, 1, 0, JointType::Disconnected);
+    ASSERT_NE(now, nullptr);
+    EXPECT_DOUBLE_EQ(now->probabilities[JointType::Revolute], 0.0);
+    EXPECT_GE(now->probabilities[JointType::Disconnected], p_connected);
+    EXPECT_DOUBLE_EQ(now->confidence, now->probabilities[JointType::Disconnected]);
+    for (double v : now->values) EXPECT_EQ(v, 0.0);
+    expect_joint(r.model, 2, 0, JointType::Prismatic);  // the drawer as before
+
+    const KinematicsResult plain =
+        estimate_kinematics(s.tracks, s.labels, poses.T_camera_body, KinematicsConfig{});
+    KinematicsResult no_spread = plain;
+    EXPECT_EQ(apply_hinge_spread_limit(no_spread, poses.T_camera_body, strict), 0);
+}
+
 TEST(KinematicStructure, BodyWithoutFeaturesHangsDisconnected) {
     Scene s = make_scene(10, false);
     std::vector<int> labels = s.labels;
@@ -206,6 +253,14 @@ TEST(KinematicStructure, BadInputReportsWhy) {
     const KinematicsResult r2 =
         estimate_kinematics(s.tracks, s.labels, short_traj, KinematicsConfig{});
     EXPECT_FALSE(r2.ok);
+    for (double limit : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+        KinematicsConfig bad;
+        bad.max_hinge_origin_std = limit;
+        EXPECT_FALSE(bad.is_valid()) << limit;
+        bad = KinematicsConfig{};
+        bad.max_hinge_axis_std = limit;
+        EXPECT_FALSE(bad.is_valid()) << limit;
+    }
     for (double share : {-0.1, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
         KinematicsConfig bad;
         bad.min_parent_share = share;

@@ -127,6 +127,11 @@ JointFitResult fit_joint(
 /// changed; nothing happens when p is NaN.
 bool apply_free_motion(JointFitResult& result);
 
+/// Types the fit disconnected with confidence probabilities[Disconnected], as apply_free_motion
+/// and kinematics::apply_hinge_spread_limit do: values zeros, radius, travel 0, no refinement
+/// or spread (the axis and origin are the rejected joint's).
+void retype_disconnected(JointFitResult& result);
+
 /// The same, with the child's poses in the parent frame per frame (T_parent_child; invalid frames
 /// flagged). The poses give the revolute axis direction (from the relative rotations) and the
 /// joint values; the positions still decide the type. Used for 7-column logs and the pipeline.

@@ -30,6 +30,15 @@ struct KinematicsConfig {
     /// "hinge" on them instead of free on the table. The share at which the clustering kept
     /// bodies before its limit went down to 1 % (segmentation::GreedyConfig).
     double min_parent_share = 0.02;
+    /// A revolute joint of the final tree whose hinge spread (JointFitResult::axis_std,
+    /// origin_std; JointFitConfig::hinge_resamples > 0) exceeds either limit is typed
+    /// disconnected by apply_hinge_spread_limit: the trajectories do not determine a hinge.
+    /// Over the simulated suite no hinge within 2 deg / 1 cm of the truth spread more than
+    /// 4.3 deg / 13 mm (a truck wheel 2.0 deg off at full length: 12.8 deg); past the limits
+    /// were a truck wheel 32 deg off (22 deg of spread), a turntable 261 mm off (275 mm), and
+    /// small bodies of slid features or of a drawer whose circles had radii of metres.
+    double max_hinge_axis_std = 15.0 * 3.14159265358979323846 / 180.0;  ///< [rad]
+    double max_hinge_origin_std = 0.10;                                 ///< [m]
     /// Pairs of bodies (either order) known to move freely against each other: the free-motion
     /// test typed their joint disconnected (apply_free_motion). No connected joint joins them in
     /// the tree, so a child that the root preference hung from the static body, and whose
@@ -60,5 +69,15 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
 /// joint is rebuilt from the fit. T_camera_body as given to estimate_kinematics. Returns the
 /// number of joints that became disconnected. Call it once per result.
 int apply_free_motion(KinematicsResult& kin, const std::vector<RigidTrajectory>& T_camera_body);
+
+/// The revolute joints of kin.model whose hinge spread exceeds config.max_hinge_axis_std or
+/// max_hinge_origin_std typed disconnected: their revolute probability goes to
+/// "disconnected", their axis, values and spread are cleared (as by the free-motion test), and
+/// the model joint is rebuilt from the fit. Joints without a spread (hinge_resamples = 0) are
+/// left as they are. Returns the number of joints retyped. T_camera_body as given to
+/// estimate_kinematics.
+int apply_hinge_spread_limit(KinematicsResult& kin,
+                             const std::vector<RigidTrajectory>& T_camera_body,
+                             const KinematicsConfig& config);
 
 }  // namespace articulate::kinematics

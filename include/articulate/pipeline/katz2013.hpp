@@ -100,6 +100,9 @@ struct PipelineResult {
     /// Of those, the bodies hung from another parent afterwards: the tree chosen again without
     /// their free joints gave them a connected joint to a moving body.
     int num_rehung = 0;
+    /// Hinges of the final tree typed disconnected for their spread
+    /// (kinematics::apply_hinge_spread_limit).
+    int num_undetermined_hinges = 0;
 };
 
 /// Runs the pipeline over the frames of `source` (from its current position). Throws
