@@ -33,6 +33,12 @@ const Body* KinematicModel::body(int id) const {
     return nullptr;
 }
 
+const Joint* KinematicModel::joint_to(int child) const {
+    for (const Joint& j : joints)
+        if (j.child == child) return &j;
+    return nullptr;
+}
+
 bool KinematicModel::is_tree(std::string* why) const {
     auto fail = [why](std::string msg) {
         if (why) *why = std::move(msg);

@@ -186,16 +186,9 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, const FeatureTrac
     return merges;
 }
 
-/// The joint whose child is `child`, or null.
-const Joint* joint_of(const KinematicModel& m, int child) {
-    for (const Joint& j : m.joints)
-        if (j.child == child) return &j;
-    return nullptr;
-}
-
 /// Whether `other` hangs j's child from another parent, by another joint type, or not at all.
 bool moved_in(const Joint& j, const KinematicModel& other) {
-    const Joint* k = joint_of(other, j.child);
+    const Joint* k = other.joint_to(j.child);
     return !k || k->parent != j.parent || k->type != j.type;
 }
 
@@ -264,7 +257,7 @@ int rehang_free_children(const FeatureTracks& tracks, const std::vector<int>& la
     if (!next.ok) return 0;
     std::vector<int> rehung_children;
     for (const auto& [parent, child] : again.free_pairs) {
-        const Joint* now = joint_of(next.model, child);
+        const Joint* now = next.model.joint_to(child);
         if (now && now->parent != parent && now->type != JointType::Disconnected)
             rehung_children.push_back(child);
     }
@@ -279,13 +272,13 @@ int rehang_free_children(const FeatureTracks& tracks, const std::vector<int>& la
         if (std::find(rehung_children.begin(), rehung_children.end(), j.child) !=
             rehung_children.end())
             continue;
-        const Joint* old = joint_of(kin.model, j.child);
+        const Joint* old = kin.model.joint_to(j.child);
         if (!old || old->parent != j.parent || (!is_free(j) && old->type != j.type)) return 0;
     }
     // The free joints kept where no other parent took the child (the new pass's joint there
     // lacks the free-motion evidence).
     for (Joint& j : next.model.joints)
-        if (is_free(j)) j = *joint_of(kin.model, j.child);
+        if (is_free(j)) j = *kin.model.joint_to(j.child);
     kin = std::move(next);
     return static_cast<int>(rehung_children.size());
 }

@@ -43,5 +43,16 @@ TEST(KinematicModel, TreeChecks) {
     EXPECT_NE(why.find("does not exist"), std::string::npos);
 }
 
+TEST(KinematicModel, JointToAChild) {
+    const KinematicModel m = chain(4);  // 0 -> 1 -> 2 -> 3
+    for (int child = 1; child < 4; ++child) {
+        ASSERT_NE(m.joint_to(child), nullptr) << child;
+        EXPECT_EQ(m.joint_to(child)->child, child);
+        EXPECT_EQ(m.joint_to(child)->parent, child - 1);
+    }
+    EXPECT_EQ(m.joint_to(0), nullptr);  // the root
+    EXPECT_EQ(m.joint_to(9), nullptr);  // no such body
+}
+
 }  // namespace
 }  // namespace articulate

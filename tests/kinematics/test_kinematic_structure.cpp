@@ -78,15 +78,9 @@ Scene make_scene(int frames, bool moving_camera) {
     return s;
 }
 
-const Joint* joint_of(const KinematicModel& m, int child) {
-    for (const Joint& j : m.joints)
-        if (j.child == child) return &j;
-    return nullptr;
-}
-
 /// The joint of `child`, expected to hang from `parent` with `type`; nullptr if it has none.
 const Joint* expect_joint(const KinematicModel& m, int child, int parent, JointType type) {
-    const Joint* j = joint_of(m, child);
+    const Joint* j = m.joint_to(child);
     EXPECT_NE(j, nullptr) << "child " << child;
     if (j) {
         EXPECT_EQ(j->parent, parent) << "child " << child;
@@ -107,7 +101,7 @@ void check_scene(bool moving_camera) {
     ASSERT_EQ(r.model.joints.size(), 4u);
     EXPECT_EQ(r.pairs.size(), r.pair_ids.size());
 
-    const Joint* door = joint_of(r.model, 1);
+    const Joint* door = r.model.joint_to(1);
     ASSERT_TRUE(door);
     EXPECT_EQ(door->parent, 0);
     EXPECT_EQ(door->type, JointType::Revolute);
@@ -121,19 +115,19 @@ void check_scene(bool moving_camera) {
     ASSERT_TRUE(door->limits);
     EXPECT_NEAR((*door->limits)[1], 50.0 * kDeg, 1e-5);
 
-    const Joint* drawer = joint_of(r.model, 2);
+    const Joint* drawer = r.model.joint_to(2);
     ASSERT_TRUE(drawer);
     EXPECT_EQ(drawer->parent, 0);
     EXPECT_EQ(drawer->type, JointType::Prismatic);
     EXPECT_LT(test::axis_angle_deg(drawer->axis, s.T_camera_world0.linear() * s.drawer_axis), 1e-3);
     for (size_t t = 0; t < 40; ++t) EXPECT_NEAR(drawer->values[t], s.drawer_travel[t], 1e-5);
 
-    const Joint* handle = joint_of(r.model, 3);
+    const Joint* handle = r.model.joint_to(3);
     ASSERT_TRUE(handle);
     EXPECT_EQ(handle->parent, 1);  // rigid on the door: simpler than revolute on the frame
     EXPECT_EQ(handle->type, JointType::Rigid);
 
-    const Joint* box = joint_of(r.model, 4);
+    const Joint* box = r.model.joint_to(4);
     ASSERT_TRUE(box);
     EXPECT_EQ(box->parent, 0);
     EXPECT_EQ(box->type, JointType::Disconnected);
@@ -161,7 +155,7 @@ TEST(KinematicStructure, KinectNoiseWithinTargets) {
         const auto poses = motion::estimate_body_poses(s.tracks, s.labels, 5, motion::BodyPosesConfig{});
         const KinematicsResult r = estimate_kinematics(s.tracks, s.labels, poses.T_camera_body, KinematicsConfig{});
         ASSERT_TRUE(r.ok) << r.message;
-        const Joint* door = joint_of(r.model, 1);
+        const Joint* door = r.model.joint_to(1);
         ASSERT_TRUE(door);
         ASSERT_EQ(door->type, JointType::Revolute) << seed;
         Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -170,7 +164,7 @@ TEST(KinematicStructure, KinectNoiseWithinTargets) {
         EXPECT_LT(test::axis_angle_deg(door->axis, s.door_axis), 2.0) << seed;
         EXPECT_LT(test::axis_position_error(s.door_point, s.door_axis, door->origin, door->axis, centroid), 0.01) << seed;
         EXPECT_NEAR(door->values.back(), 50.0 * kDeg, 2.0 * kDeg);
-        const Joint* drawer = joint_of(r.model, 2);
+        const Joint* drawer = r.model.joint_to(2);
         ASSERT_TRUE(drawer);
         ASSERT_EQ(drawer->type, JointType::Prismatic) << seed;
         EXPECT_LT(test::axis_angle_deg(drawer->axis, s.drawer_axis), 2.0) << seed;
@@ -208,7 +202,7 @@ TEST(KinematicStructure, HingeWhoseSpreadPassesTheLimitIsTypedDisconnected) {
     EXPECT_LT(door->origin_std, config.max_hinge_origin_std);
     KinematicsResult kept = r;
     EXPECT_EQ(apply_hinge_spread_limit(kept, poses.T_camera_body, config), 0);
-    EXPECT_EQ(joint_of(kept.model, 1)->type, JointType::Revolute);
+    EXPECT_EQ(kept.model.joint_to(1)->type, JointType::Revolute);
 
     KinematicsConfig strict = config;
     strict.max_hinge_origin_std = 0.5 * door->origin_std;
@@ -237,7 +231,7 @@ TEST(KinematicStructure, BodyWithoutFeaturesHangsDisconnected) {
     const KinematicsResult r =
         estimate_kinematics(s.tracks, labels, poses.T_camera_body, KinematicsConfig{});
     ASSERT_TRUE(r.ok) << r.message;
-    const Joint* empty = joint_of(r.model, 2);
+    const Joint* empty = r.model.joint_to(2);
     ASSERT_TRUE(empty);
     EXPECT_EQ(empty->parent, 0);
     EXPECT_EQ(empty->type, JointType::Disconnected);
@@ -341,7 +335,7 @@ void expect_both_drawers_on_the_cabinet(const DrawerScene& scene) {
         estimate_kinematics(scene.tracks, scene.labels, poses.T_camera_body, {});
     ASSERT_TRUE(r.ok) << r.message;
     for (int child : {1, 2}) {
-        const Joint* j = joint_of(r.model, child);
+        const Joint* j = r.model.joint_to(child);
         ASSERT_NE(j, nullptr);
         EXPECT_EQ(j->parent, 0) << "drawer " << child;
         EXPECT_EQ(j->type, JointType::Prismatic) << "drawer " << child;

@@ -59,6 +59,8 @@ struct KinematicModel {
 
     int num_frames() const;
     const Body* body(int id) const;
+    /// The joint whose child is body `child` (in a tree, at most one), or nullptr.
+    const Joint* joint_to(int child) const;
     /// A tree: body ids unique, every joint's ends exist, each child has one parent, no cycle,
     /// and every non-root body reaches a root. *why names the first violation.
     bool is_tree(std::string* why = nullptr) const;
