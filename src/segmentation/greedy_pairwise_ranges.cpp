@@ -118,10 +118,11 @@ void mirror_upper_triangle(std::vector<T>& a, size_t n) {
 }
 
 /// The upper triangle of the table, in tiles of B rows by W columns (a block of rows
-/// against its own column group and every later one).
+/// against its own column group and every later one), for the blocks of rows that hold one of
+/// the first `rows` features.
 template <size_t B, size_t W>
 [[gnu::always_inline]] inline void fill_table(const FramePoints& p, const std::uint32_t* order,
-                                              float cap, PairwiseRanges& out) {
+                                              float cap, size_t rows_needed, PairwiseRanges& out) {
     static_assert(W % B == 0, "a block of rows lies within one group");
     const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
     const size_t words = static_cast<size_t>(p.mask_words);
@@ -137,11 +138,14 @@ template <size_t B, size_t W>
         if (j0 < whole) return GroupPoints{p.x.data() + j0, p.y.data() + j0, p.z.data() + j0, n};
         return GroupPoints{tail.data(), tail.data() + k * W, tail.data() + 2 * k * W, W};
     };
-    float lo[B * W], hi[B * W];
-    for (size_t i0 = 0; i0 < n; i0 += B) {
+    float lo[B * W], hi[B * W], range[B * W];
+    for (size_t i0 = 0; i0 < std::min(n, rows_needed); i0 += B) {
         const GroupPoints rows = group(i0 / W * W);
         for (size_t j0 = i0 / W * W; j0 < n; j0 += W) {
             min_max_tile<B, W>(rows, i0 % W, group(j0), order, k, cap, lo, hi);
+            // The whole tile at once, so that the square roots are vector instructions: one by
+            // one below they took a tenth of this function's time.
+            for (size_t c = 0; c < B * W; ++c) range[c] = std::sqrt(hi[c]) - std::sqrt(lo[c]);
             for (size_t r = 0; r < B && i0 + r < n; ++r) {
                 const size_t i = i0 + r;
                 // Columns after the diagonal only (the upper triangle), none past the padding.
@@ -150,7 +154,7 @@ template <size_t B, size_t W>
                     for (size_t q = 0; q < words; ++q)
                         count += std::popcount(p.seen[i * words + q] & p.seen[j * words + q]);
                     const size_t c = r * W + (j - j0);
-                    out.range[i * n + j] = count > 0 ? std::sqrt(hi[c]) - std::sqrt(lo[c]) : 0.0f;
+                    out.range[i * n + j] = count > 0 ? range[c] : 0.0f;
                     out.covisible[i * n + j] = static_cast<std::uint16_t>(std::min(count, 65535));
                 }
             }
@@ -259,9 +263,9 @@ template <size_t W>
         }
 }
 
-void fill_table_baseline(const FramePoints& p, const std::uint32_t* order, float cap,
+void fill_table_baseline(const FramePoints& p, const std::uint32_t* order, float cap, size_t rows,
                          PairwiseRanges& out) {
-    fill_table<4, 4>(p, order, cap, out);
+    fill_table<4, 4>(p, order, cap, rows, out);
 }
 void smooth_baseline(FramePoints& p, int h) { smooth<4>(p, h); }
 
@@ -271,8 +275,8 @@ void smooth_baseline(FramePoints& p, int h) { smooth<4>(p, h); }
 // twice as slow without it.
 [[gnu::target("avx2,popcnt")]] void fill_table_avx2(const FramePoints& p,
                                                     const std::uint32_t* order, float cap,
-                                                    PairwiseRanges& out) {
-    fill_table<4, 8>(p, order, cap, out);
+                                                    size_t rows, PairwiseRanges& out) {
+    fill_table<4, 8>(p, order, cap, rows, out);
     _mm256_zeroupper();
 }
 // Sixteen floats per instruction where the CPU has AVX-512: 8 rows x 16 columns, whose 16
@@ -280,8 +284,8 @@ void smooth_baseline(FramePoints& p, int h) { smooth<4>(p, h); }
 // row broadcasts) serve four times the pairs of an AVX2 tile; the loop was bound by them.
 [[gnu::target("avx512f,popcnt")]] void fill_table_avx512(const FramePoints& p,
                                                          const std::uint32_t* order, float cap,
-                                                         PairwiseRanges& out) {
-    fill_table<8, 16>(p, order, cap, out);
+                                                         size_t rows, PairwiseRanges& out) {
+    fill_table<8, 16>(p, order, cap, rows, out);
     _mm256_zeroupper();
 }
 [[gnu::target("avx512f,popcnt")]] void smooth_avx512(FramePoints& p, int h) {
@@ -341,7 +345,7 @@ FramePoints frame_points(const FeatureTracks& tracks, const std::vector<int>& fe
     return p;
 }
 
-PairwiseRanges compute_pairwise_ranges(const FramePoints& points, float cap) {
+PairwiseRanges compute_pairwise_ranges(const FramePoints& points, float cap, int rows) {
     PairwiseRanges out;
     out.n = points.n;
     const size_t nn = static_cast<size_t>(points.n) * static_cast<size_t>(points.n);
@@ -358,12 +362,18 @@ PairwiseRanges compute_pairwise_ranges(const FramePoints& points, float cap) {
     order.reserve(k);
     for (size_t first = 0; first < stride; ++first)
         for (size_t t = first; t < k; t += stride) order.push_back(static_cast<std::uint32_t>(t));
+    const size_t needed = rows < 0 ? static_cast<size_t>(points.n) : static_cast<size_t>(rows);
     switch (simd_in_use()) {
 #ifdef ARTICULATE_RANGES_AVX2
-        case Simd::Avx512: fill_table_avx512(points, order.data(), cap, out); break;
-        case Simd::Avx2: fill_table_avx2(points, order.data(), cap, out); break;
+        case Simd::Avx512:
+            fill_table_avx512(points, order.data(), cap, needed, out);
+            break;
+        case Simd::Avx2:
+            fill_table_avx2(points, order.data(), cap, needed, out);
+            break;
 #endif
-        default: fill_table_baseline(points, order.data(), cap, out);
+        default:
+            fill_table_baseline(points, order.data(), cap, needed, out);
     }
     mirror_upper_triangle(out.range, static_cast<size_t>(points.n));
     mirror_upper_triangle(out.covisible, static_cast<size_t>(points.n));

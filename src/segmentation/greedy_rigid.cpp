@@ -95,6 +95,27 @@ std::vector<double> feature_thresholds(const FramePoints& p, const GreedyConfig&
     return eps;
 }
 
+/// Reorders p's features in place: feature a becomes the former features[a] (a permutation).
+/// Frame by frame through one row's buffer: a copy of the whole set, freed after, left the
+/// allocator to return and fault in again the pages of the n x n tables that follow (the
+/// clustering at n = 1000 took 2.5 times as long in a loop).
+void permute_features(FramePoints& p, const std::vector<int>& features) {
+    const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
+    const size_t words = static_cast<size_t>(p.mask_words);
+    std::vector<float> row(n);
+    for (std::vector<float>* c : {&p.x, &p.y, &p.z})
+        for (size_t t = 0; t < k; ++t) {
+            float* r = c->data() + t * n;
+            for (size_t a = 0; a < n; ++a) row[a] = r[static_cast<size_t>(features[a])];
+            std::copy(row.begin(), row.end(), r);
+        }
+    std::vector<std::uint64_t> seen(p.seen.size());
+    for (size_t a = 0; a < n; ++a)
+        std::copy_n(p.seen.begin() + static_cast<long>(static_cast<size_t>(features[a]) * words),
+                    words, seen.begin() + static_cast<long>(a * words));
+    p.seen = std::move(seen);
+}
+
 /// The points of the listed features (indices into p's features), in that order.
 FramePoints select_features(const FramePoints& p, const std::vector<int>& features) {
     FramePoints out;
@@ -270,8 +291,8 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
     for (size_t f = 0; f < num_points.size(); ++f)
         for (size_t q = 0; q < words; ++q)
             num_points[f] += std::popcount(points.seen[f * words + q]);
-    const std::vector<int> features = usable_features(num_points, config.min_feature_frames);
-    const int n = static_cast<int>(features.size());
+    const std::vector<int> usable = usable_features(num_points, config.min_feature_frames);
+    const int n = static_cast<int>(usable.size());
     result.num_dropped_few_frames = tracks.num_features() - n;
     if (n < config.min_cluster_size) {
         result.num_dropped = tracks.num_features();
@@ -280,21 +301,52 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
                          std::to_string(config.min_feature_frames) + " frames";
         return result;
     }
-    if (n < tracks.num_features()) points = select_features(points, features);
+    if (n < tracks.num_features()) points = select_features(points, usable);
 
     // Step 1: pairwise distance ranges, once (O(k n^2)), on temporally smoothed points; and the
     // features' thresholds and which of them stay still, on the same points.
     smooth_frame_points(points, config.smoothing_half_window);
-    const std::vector<double> feature_epsilon = feature_thresholds(points, config);
-    const std::vector<char> still_feature = config.static_camera
-                                                ? still_features(points, feature_epsilon)
-                                                : std::vector<char>(static_cast<size_t>(n), 0);
+    std::vector<double> feature_epsilon = feature_thresholds(points, config);
+    std::vector<char> still_feature = config.static_camera
+                                          ? still_features(points, feature_epsilon)
+                                          : std::vector<char>(static_cast<size_t>(n), 0);
+    // With a static camera, enough still features are the background cluster (step 2) before
+    // any range between two of them is looked at: grow_cluster takes them as members without
+    // testing them against each other, no later cluster takes one of them, and a merge never
+    // compares the background with itself. So their ranges among themselves are not computed:
+    // the features are reordered, moving ones first (each part in its own order), and the
+    // table is filled for the rows of the moving ones only. In the background of a table-top
+    // scene, half the features or more, those pairs are most of the work that cannot stop
+    // early (their ranges stay below epsilon). The order within the moving part, which decides
+    // the ties of the greedy choices below, is the original one, so the clusters are the same.
+    const int num_still =
+        static_cast<int>(std::count(still_feature.begin(), still_feature.end(), char{1}));
+    const bool still_background = config.static_camera && num_still >= config.min_cluster_size;
+    std::vector<int> features = usable;
+    if (still_background && num_still < n) {
+        std::vector<int> order_moving_first;
+        for (char want : {char{0}, char{1}})
+            for (int a = 0; a < n; ++a)
+                if (still_feature[static_cast<size_t>(a)] == want) order_moving_first.push_back(a);
+        permute_features(points, order_moving_first);
+        std::vector<double> eps(feature_epsilon.size());
+        std::vector<char> still(still_feature.size());
+        for (size_t a = 0; a < order_moving_first.size(); ++a) {
+            const size_t from = static_cast<size_t>(order_moving_first[a]);
+            features[a] = usable[from];
+            eps[a] = feature_epsilon[from];
+            still[a] = still_feature[from];
+        }
+        feature_epsilon = std::move(eps);
+        still_feature = std::move(still);
+    }
     // Every range is only compared with the pairs' thresholds (below, rescaled to
     // epsilon_motion): one that exceeds the largest of them by 1 % (float rounding of the
     // rescaling) is not needed exactly, and the pairwise loop stops early on such pairs.
     const double largest_epsilon =
         *std::max_element(feature_epsilon.begin(), feature_epsilon.end());
-    PairwiseRanges R = compute_pairwise_ranges(points, static_cast<float>(1.01 * largest_epsilon));
+    PairwiseRanges R = compute_pairwise_ranges(points, static_cast<float>(1.01 * largest_epsilon),
+                                               still_background ? n - num_still : n);
     // With a depth-dependent threshold, each range is rescaled so that the pair's own threshold
     // maps onto epsilon_motion; every comparison below then stays as in the paper.
     if (config.epsilon_reference_depth > 0.0) {
@@ -318,7 +370,7 @@ SegmentationResult segment_greedy(const FeatureTracks& tracks, const GreedyConfi
         std::vector<int> still;
         for (int a = 0; a < n; ++a)
             if (still_feature[static_cast<size_t>(a)]) still.push_back(a);
-        if (static_cast<int>(still.size()) >= config.min_cluster_size) {
+        if (still_background) {
             clusters.push_back(grow_cluster(R, still, cluster_of, config));
             for (int m : clusters.back()) cluster_of[static_cast<size_t>(m)] = 0;
             result.background_from_still_features = true;

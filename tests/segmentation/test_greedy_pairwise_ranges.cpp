@@ -176,3 +176,45 @@ TEST(PairwiseRanges, CappedRangesAreExactBelowTheCapAndBoundedAbove) {
     }
     segmentation::set_simd_limit(segmentation::Simd::Avx512);
 }
+
+// Oracle: the whole table. With rows, in every vector version, each pair with one of the first
+// rows features is bit for bit the whole table's; the pairs of two features well past them (a
+// block of rows beyond) are not computed, which the test sees as covisible 0 where the whole
+// table has frames, so that a limit that is ignored fails.
+TEST(PairwiseRanges, RowsLimitTheTableToPairsWithALeadingFeature) {
+    const std::vector<SceneBody> bodies{
+        {30,
+         {0.3, 0, 1.2},
+         0.2,
+         [](int t) {
+             return translation({0.003 * t, 0, -0.004 * t});
+         }},
+        {45, {0, 0, 1.8}, 0.6, [](int) { return Eigen::Isometry3d::Identity(); }}};
+    const RigidScene s = make_rigid_scene(bodies, 60, 0.003, 0.1, 3);
+    std::vector<int> all;
+    for (int f = 0; f < s.tracks.num_features(); ++f) all.push_back(f);
+    const segmentation::FramePoints p = segmentation::frame_points(s.tracks, all);
+    const int n = p.n, rows = 29;  // not a multiple of any block
+    for (const auto limit :
+         {segmentation::Simd::Baseline, segmentation::Simd::Avx2, segmentation::Simd::Avx512}) {
+        segmentation::set_simd_limit(limit);
+        if (segmentation::simd_in_use() != limit) continue;  // the CPU lacks it
+        const auto whole = segmentation::compute_pairwise_ranges(p, 0.03f);
+        const auto some = segmentation::compute_pairwise_ranges(p, 0.03f, rows);
+        int skipped = 0;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                if (std::min(i, j) < rows) {
+                    const float a = whole.range_at(i, j), b = some.range_at(i, j);
+                    ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << i << ", " << j;
+                    ASSERT_EQ(whole.covisible_at(i, j), some.covisible_at(i, j)) << i << ", " << j;
+                } else if (i != j && std::min(i, j) >= rows + 16) {
+                    ASSERT_GT(whole.covisible_at(i, j), 0);
+                    skipped += some.covisible_at(i, j) == 0 ? 1 : 0;
+                }
+            }
+        EXPECT_EQ(skipped, (n - rows - 16) * (n - rows - 17))
+            << "version " << static_cast<int>(limit);
+    }
+    segmentation::set_simd_limit(segmentation::Simd::Avx512);
+}

@@ -68,8 +68,12 @@ PairwiseRanges compute_pairwise_ranges(const FeatureTracks& tracks,
 /// The same on points already laid out frame-major. With a finite `cap` [m], a range of at
 /// least cap may be reported as any value between cap and itself (the computation of such a
 /// pair can stop early); ranges below cap are exact. For callers that only compare the ranges
-/// with thresholds up to cap.
+/// with thresholds up to cap. With rows >= 0, only the pairs with one of the first `rows`
+/// features are computed (a few more: whole blocks of rows); a pair of two later features may
+/// be left at range 0 and covisible 0 (segment_greedy: two still features, both of the
+/// background already).
 PairwiseRanges compute_pairwise_ranges(const FramePoints& points,
-                                       float cap = std::numeric_limits<float>::infinity());
+                                       float cap = std::numeric_limits<float>::infinity(),
+                                       int rows = -1);
 
 }  // namespace articulate::segmentation
