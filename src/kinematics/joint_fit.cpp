@@ -290,6 +290,28 @@ void set_geometry(JointFitResult& result, const Eigen::Vector3d& axis, const Eig
     }
 }
 
+/// Whether the child's rotation from its first valid pose exceeds `angle` in more than
+/// 1 - min_fitness of its later valid frames (JointFitConfig::max_prismatic_rotation); false
+/// without poses. Counted against the share rather than taken at the largest angle, so that
+/// a few bad poses of a drawer do not take its prismatic hypothesis away.
+bool turns_beyond(const RigidTrajectory* poses, double angle, double min_fitness) {
+    if (!poses || !std::isfinite(angle)) return false;
+    int ref = -1, frames = 0, beyond = 0;
+    Eigen::Matrix3d R_ref_inv;
+    for (int t = 0; t < poses->num_frames(); ++t) {
+        if (!poses->valid[static_cast<size_t>(t)]) continue;
+        const Eigen::Matrix3d R = poses->T_camera_body[static_cast<size_t>(t)].linear();
+        if (ref < 0) {
+            ref = t;
+            R_ref_inv = R.transpose();
+            continue;
+        }
+        ++frames;
+        beyond += rotation_angle(R * R_ref_inv) > angle ? 1 : 0;
+    }
+    return frames > 0 && static_cast<double>(beyond) > (1.0 - min_fitness) * frames;
+}
+
 JointFitResult fit(const Data& d, const RigidTrajectory* poses, const JointFitConfig& config) {
     JointFitResult result;
     if (std::string why; !config.is_valid(&why)) {
@@ -309,7 +331,8 @@ JointFitResult fit(const Data& d, const RigidTrajectory* poses, const JointFitCo
     const Density dens(config);
     std::array<Hypothesis, 4> hyp;
     hyp[idx(JointType::Rigid)] = detail::rigid_hypothesis(d, config, dens);
-    hyp[idx(JointType::Prismatic)] = detail::prismatic_hypothesis(d, config, dens);
+    if (!turns_beyond(poses, config.max_prismatic_rotation, config.min_fitness))
+        hyp[idx(JointType::Prismatic)] = detail::prismatic_hypothesis(d, config, dens);
     hyp[idx(JointType::Revolute)] = detail::revolute_hypothesis(d, config, dens, poses);
     Hypothesis& free = hyp[idx(JointType::Disconnected)];
     free.log_lik = d.num_obs * dens.log_workspace;  // every observation anywhere in the workspace
@@ -482,6 +505,8 @@ bool JointFitConfig::is_valid(std::string* why) const {
     if (max_trajectories < 1) return fail("max_trajectories must be at least 1");
     if (min_observations < 3) return fail("min_observations must be at least 3");
     if (!(min_rotation_for_poses >= 0.0)) return fail("min_rotation_for_poses must be >= 0 [rad]");
+    if (!(max_prismatic_rotation >= 0.0))
+        return fail("max_prismatic_rotation must be >= 0 [rad] (infinity: always tested)");
     if (max_hinge_observations < 12) return fail("max_hinge_observations must be at least 12");
     return true;
 }

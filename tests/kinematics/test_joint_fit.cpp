@@ -289,6 +289,61 @@ TEST(JointFit, PrismaticWithPartialTrajectories) {
     }
 }
 
+// A small body slid 20 cm while turning 25 deg about its own centre: its features, within 2 cm
+// of the centre, stay within the inlier threshold of straight parallel lines and of a common
+// displacement, so the trajectories alone fit a prismatic joint. Its poses turn, which no
+// prismatic joint does (JointFitConfig::max_prismatic_rotation): with the gate off it is typed
+// prismatic, which shows the test can fail; with it, prismatic is not tested.
+TEST(JointFit, TurningChildIsNotPrismatic) {
+    std::mt19937 rng(12);
+    const Eigen::Vector3d a = Eigen::Vector3d(1.0, 0.0, -0.3).normalized();
+    const Eigen::Vector3d c(0.1, 0.05, 1.5), turn = Eigen::Vector3d(0.2, 1.0, 0.1).normalized();
+    const auto features =
+        test::patch(c - Eigen::Vector3d(0.012, 0.012, 0.0), {0.024, 0, 0}, {0, 0.024, 0}, 12, rng);
+    Motion m;
+    RigidTrajectory poses;
+    const auto q = test::linspace(0.0, 1.0, 40);
+    for (double s : q) {
+        m.push_back(test::translation_along(a, 0.2 * s) *
+                    test::rotation_about(turn, c, 25 * kDeg * s));
+        poses.push_back(m.back());
+    }
+    const auto trajs = test::apply_motion(features, m);
+    JointFitConfig ungated;
+    ungated.max_prismatic_rotation = std::numeric_limits<double>::infinity();
+    ungated.test_free_motion = false;
+    const JointFitResult before = fit_joint(trajs, poses, ungated);
+    ASSERT_TRUE(before.ok);
+    EXPECT_EQ(before.type, JointType::Prismatic);
+    JointFitConfig gated = ungated;
+    gated.max_prismatic_rotation = JointFitConfig{}.max_prismatic_rotation;
+    const JointFitResult r = fit_joint(trajs, poses, gated);
+    ASSERT_TRUE(r.ok);
+    EXPECT_NE(r.type, JointType::Prismatic);
+    EXPECT_EQ(r.fitness[static_cast<size_t>(JointType::Prismatic)], 0.0);
+    EXPECT_FALSE(std::isfinite(r.bic[static_cast<size_t>(JointType::Prismatic)]));
+}
+
+// The gate counts frames: a drawer whose poses are off by up to 20 deg in a tenth of its
+// frames (bad fits), by under 3 deg elsewhere, is still prismatic.
+TEST(JointFit, FewTurnedPosesLeaveADrawerPrismatic) {
+    std::mt19937 rng(13);
+    const std::vector<Traj> trajs = noisy_drawer(4);
+    RigidTrajectory poses;
+    std::uniform_real_distribution<double> small(-3 * kDeg, 3 * kDeg), large(15 * kDeg, 20 * kDeg);
+    const auto q = test::linspace(0.0, 0.25, 60);
+    for (size_t t = 0; t < q.size(); ++t) {
+        const double wrong = t > 0 && t % 10 == 5 ? large(rng) : small(rng);
+        Pose T = test::translation_along(kDrawerAxis, q[t]);
+        T.linear() = Eigen::AngleAxisd(wrong, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        poses.push_back(T);
+    }
+    const JointFitResult r = fit_joint(trajs, poses, JointFitConfig{});
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.type, JointType::Prismatic);
+    EXPECT_LT(test::axis_angle_deg(r.axis, kDrawerAxis), 2.0);
+}
+
 TEST(JointFit, PosesGiveAxisAndValues) {
     // 7-column logs: the handle's full pose. The axis comes from the relative rotations.
     const Eigen::Vector3d a = Eigen::Vector3d(0.3, 0.1, 1.0).normalized(), p(0.5, -0.4, -0.2);
@@ -569,6 +624,11 @@ TEST(JointFit, UnusableInputReportsWhy) {
     const JointFitResult r = fit_joint({Traj(5, Eigen::Vector3d(0, 0, 1))}, bad);
     EXPECT_FALSE(r.ok);
     EXPECT_NE(r.message.find("min_fitness"), std::string::npos);
+    JointFitConfig turned;
+    turned.max_prismatic_rotation = -0.1;
+    const JointFitResult g = fit_joint({Traj(5, Eigen::Vector3d(0, 0, 1))}, turned);
+    EXPECT_FALSE(g.ok);
+    EXPECT_NE(g.message.find("max_prismatic_rotation"), std::string::npos) << g.message;
     JointFitConfig few;
     few.max_hinge_observations = 5;
     const JointFitResult f = fit_joint({Traj(5, Eigen::Vector3d(0, 0, 1))}, few);

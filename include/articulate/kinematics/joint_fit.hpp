@@ -48,6 +48,12 @@ struct JointFitConfig {
     /// (BENCHMARK.md). The benchmark's 150-frame hinge costs 0.05 ms more than with 300.
     int max_hinge_observations = 450;
     double min_rotation_for_poses = 0.05;  ///< [rad] poses give the revolute axis beyond this
+    /// [rad] With the child's relative poses, a child whose rotation from its first pose
+    /// exceeds this in more than 1 - min_fitness of its frames is not tested as prismatic: a
+    /// prismatic joint keeps the relative orientation (Sturm 2011's prismatic model predicts
+    /// it), and a turning child cannot have min_fitness of its frames on it. Above the pose
+    /// noise of a small body by a wide margin. infinity = always tested (Katz 2013).
+    double max_prismatic_rotation = 0.26;  // about 15 deg
     /// [frames] After the child's last pose its joint values are unknown (NaN) when more than
     /// this many frames follow: a door whose features were all lost as it turned edge-on went on
     /// turning. Fewer, a pose fit that failed in the last frames, hold the last value, as the
