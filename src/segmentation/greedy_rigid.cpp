@@ -82,9 +82,14 @@ std::vector<double> feature_thresholds(const FramePoints& p, const GreedyConfig&
     for (size_t t = 0; t < k; ++t) {
         const float* z = p.z.data() + t * n;
         for (size_t a = 0; a < n; ++a) {
-            const bool ok = z[a] == z[a];  // not NaN; a select, so that it vectorises
-            sum[a] += ok ? static_cast<double>(z[a]) : 0.0;
-            count[a] += ok ? 1.0 : 0.0;
+            // A missing depth (NaN) adds +0.0, which leaves the sum as it is. By a mask on the
+            // bits, not a select: the compiler made the select a branch on the comparison,
+            // mispredicted at every missing point (inlined into segment_greedy, this loop was
+            // 60 % of its own time).
+            const std::uint32_t ok = z[a] == z[a] ? ~std::uint32_t{0} : 0;
+            sum[a] +=
+                static_cast<double>(std::bit_cast<float>(std::bit_cast<std::uint32_t>(z[a]) & ok));
+            count[a] += static_cast<double>(ok & 1u);
         }
     }
     for (size_t a = 0; a < n; ++a) {
