@@ -118,8 +118,9 @@ Data keyframe_data(std::vector<const Traj*> trajs, const Eigen::Vector3d& centro
 
 /// Joint values per frame relative to the first frame: from the poses when given (NaN before
 /// the child's first pose and after its last when more than max_trailing_hold frames follow:
-/// unknown, not the value there; held over the gaps between), else the median over
-/// trajectories of each one's angle (displacement) change, chained over gaps.
+/// unknown, not the value there; linear over the gaps between, held after the last pose),
+/// else the median over trajectories of each one's angle (displacement) change, chained over
+/// gaps.
 std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const Eigen::Vector3d& p,
                                  const Data& d, const RigidTrajectory* poses,
                                  int max_trailing_hold) {
@@ -136,25 +137,48 @@ std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const
         if (d.frames - 1 - end <= max_trailing_hold) end = d.frames - 1;
         if (ref >= 0) {
             const Pose T_ref_inv = poses->T_camera_body[static_cast<size_t>(ref)].inverse();
-            double last = 0.0;
-            for (int t = 0; t < ref; ++t) values[static_cast<size_t>(t)] = std::nan("");
-            for (int t = ref; t < d.frames; ++t) {
-                if (poses->valid[static_cast<size_t>(t)]) {
-                    const Pose M = poses->T_camera_body[static_cast<size_t>(t)] * T_ref_inv;
+            for (int t = 0; t < d.frames; ++t) values[static_cast<size_t>(t)] = std::nan("");
+            // The values at the frames with a pose; t0, t1: the two latest such frames.
+            int t0 = -1, t1 = -1;
+            for (int t = ref; t <= end; ++t) {
+                if (!poses->valid[static_cast<size_t>(t)]) continue;
+                const Pose M = poses->T_camera_body[static_cast<size_t>(t)] * T_ref_inv;
+                double value = 0.0;
+                if (revolute) {
+                    // The rotation's angle lies in [-pi, pi]: a wheel turns further. The turn
+                    // closest to the value the last two poses' rate predicts continues it: after
+                    // a gap of 20 frames a wheel at 0.17 rad per frame has turned past pi, and
+                    // the turn closest to the last value was one turn short.
+                    const double angle = so3_log(M.linear()).dot(a);
+                    double predicted = 0.0;
+                    if (t1 >= 0) predicted = values[static_cast<size_t>(t1)];
+                    if (t0 >= 0)
+                        predicted +=
+                            (values[static_cast<size_t>(t1)] - values[static_cast<size_t>(t0)]) /
+                            (t1 - t0) * (t - t1);
+                    value = angle + 2.0 * std::numbers::pi *
+                                        std::round((predicted - angle) / (2.0 * std::numbers::pi));
+                } else {
                     // Displacement of the child's centroid: the frame origin may be metres
                     // away, where rotation noise would masquerade as translation.
-                    if (revolute) {
-                        // The rotation's angle lies in [-pi, pi]: a wheel turns further. The
-                        // turn closest to the last value continues it.
-                        const double angle = so3_log(M.linear()).dot(a);
-                        last = angle + 2.0 * std::numbers::pi *
-                                           std::round((last - angle) / (2.0 * std::numbers::pi));
-                    } else {
-                        last = (M * d.centroid - d.centroid).dot(a);
-                    }
+                    value = (M * d.centroid - d.centroid).dot(a);
                 }
-                values[static_cast<size_t>(t)] = t <= end ? last : std::nan("");
+                // Across a gap between poses (failed fits, the child hidden for a while) the
+                // value runs linearly from one pose's to the next: it was somewhere between, and
+                // a hand or a rolling wheel moves on; the last value held was 3.6 rad behind a
+                // wheel after 20 frames.
+                for (int g = t1 + 1; t1 >= 0 && g < t; ++g)
+                    values[static_cast<size_t>(g)] =
+                        values[static_cast<size_t>(t1)] +
+                        (value - values[static_cast<size_t>(t1)]) * (g - t1) / (t - t1);
+                values[static_cast<size_t>(t)] = value;
+                t0 = t1;
+                t1 = t;
             }
+            // After the last pose, up to max_trailing_hold frames hold its value (a fit that
+            // failed in the last frames); beyond that (end < t1 never), unknown.
+            for (int t = t1 + 1; t <= end; ++t)
+                values[static_cast<size_t>(t)] = values[static_cast<size_t>(t1)];
             return values;
         }
     }

@@ -364,12 +364,11 @@ TEST(JointFit, PosesGiveAxisAndValues) {
     expect_values(r.values, angles, 1e-9);
 }
 
-// A wheel rolling at 0.125 rad per frame turns 7.4 rad in 60 frames. Each pose's rotation angle
-// lies in [-pi, pi]; the values continue from the last one instead of jumping back by 2 pi each
-// half turn. Oracle: the exact angles.
-TEST(JointFit, WheelValuesTurnPastHalfATurn) {
-    const Eigen::Vector3d a = Eigen::Vector3d(0.0, -0.44, 0.9).normalized(), p(0.1, 0.05, 0.9);
-    const auto angles = test::linspace(0.0, 59 * 0.125, 60);
+/// A wheel of 8 features at 1.5-3.6 cm from its axis, rolling at 0.125 rad per frame: 7.4 rad
+/// in 60 frames; the fit of its trajectories with its poses where posed(t).
+template <class Posed>
+JointFitResult fit_wheel(const Eigen::Vector3d& a, const Eigen::Vector3d& p,
+                         const std::vector<double>& angles, Posed posed) {
     const Eigen::Vector3d e1 = a.unitOrthogonal(), e2 = a.cross(e1);
     std::vector<Eigen::Vector3d> features;
     for (int i = 0; i < 8; ++i)
@@ -377,12 +376,32 @@ TEST(JointFit, WheelValuesTurnPastHalfATurn) {
                            (0.015 + 0.003 * i) * (std::cos(0.8 * i) * e1 + std::sin(0.8 * i) * e2));
     const auto motion = revolute_motion(a, p, angles);
     RigidTrajectory poses;
-    for (const Pose& M : motion) poses.push_back(M);
-    const JointFitResult r =
-        fit_joint(test::apply_motion(features, motion), poses, JointFitConfig{});
+    for (size_t t = 0; t < motion.size(); ++t) poses.push_back(motion[t], posed(t));
+    return fit_joint(test::apply_motion(features, motion), poses, JointFitConfig{});
+}
+
+// Each pose's rotation angle lies in [-pi, pi]; the values continue from the last one instead
+// of jumping back by 2 pi each half turn. Oracle: the exact angles.
+TEST(JointFit, WheelValuesTurnPastHalfATurn) {
+    const Eigen::Vector3d a = Eigen::Vector3d(0.0, -0.44, 0.9).normalized(), p(0.1, 0.05, 0.9);
+    const auto angles = test::linspace(0.0, 59 * 0.125, 60);
+    const JointFitResult r = fit_wheel(a, p, angles, [](size_t) { return true; });
     ASSERT_EQ(r.type, JointType::Revolute);
     EXPECT_LT(test::axis_angle_deg(r.axis, a), 1e-6);
     EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 1e-6);
+    expect_values(r.values, angles, 1e-6);
+}
+
+// The same wheel with no poses in frames 17-44 (its few features lost, or every fit off the
+// continuity gate): it turns 3.6 rad from the last pose to the next. The rotation at frame 45
+// continued by the turn closest to the last value is one turn short of the truth (2 pi off from
+// then on); from the rate of the last two poses it is the true turn, and the gap runs linearly
+// between its ends, which on this constant rate is the truth. Oracle: the exact angles.
+TEST(JointFit, WheelValuesContinueOverAGapInThePoses) {
+    const Eigen::Vector3d a = Eigen::Vector3d(0.0, -0.44, 0.9).normalized(), p(0.1, 0.05, 0.9);
+    const auto angles = test::linspace(0.0, 59 * 0.125, 60);
+    const JointFitResult r = fit_wheel(a, p, angles, [](size_t t) { return t < 17 || t > 44; });
+    ASSERT_EQ(r.type, JointType::Revolute);
     expect_values(r.values, angles, 1e-6);
 }
 
@@ -497,8 +516,9 @@ TEST(JointFit, TiltedPosesAndSlidingFeaturesDoNotTiltTheAxis) {
 // are unknown (NaN), not the value at frame 15; from there on they are the true angle since
 // frame 15, and the hinge is still refined.
 // Poses in frames 15-31 but for a gap at 24-26: no values before 15 or after 31 (unknown: eight
-// frames follow, more than max_trailing_hold), the value at 23 held over the gap, the true
-// angle (relative to frame 15) elsewhere. Poses up to frame 36: the last three frames hold.
+// frames follow, more than max_trailing_hold), over the gap the line from the value at 23 to the
+// one at 27, the true angle (relative to frame 15) elsewhere. Poses up to frame 36: the last
+// three frames hold.
 TEST(JointFit, NoValuesBeforeTheChildsFirstPoseOrAfterItsLast) {
     const Eigen::Vector3d a(0.0, 1.0, 0.0), p(-0.3, 0.0, 2.0);
     std::mt19937 rng(4);
@@ -520,7 +540,10 @@ TEST(JointFit, NoValuesBeforeTheChildsFirstPoseOrAfterItsLast) {
         if (t < 15 || t > 31) {
             EXPECT_TRUE(std::isnan(r.values[t])) << t;
         } else if (t >= 24 && t <= 26) {
-            EXPECT_EQ(r.values[t], r.values[23]) << t;
+            EXPECT_NEAR(r.values[t],
+                        r.values[23] + (r.values[27] - r.values[23]) * (t - 23.0) / 4.0, 1e-12)
+                << t;
+            EXPECT_NEAR(r.values[t], angles[t] - angles[15], 1.0 * kDeg) << t;
         } else {
             EXPECT_NEAR(r.values[t], angles[t] - angles[15], 1.0 * kDeg) << t;
         }

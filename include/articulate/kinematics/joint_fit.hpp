@@ -56,8 +56,8 @@ struct JointFitConfig {
     double max_prismatic_rotation = 0.26;  // about 15 deg
     /// [frames] After the child's last pose its joint values are unknown (NaN) when more than
     /// this many frames follow: a door whose features were all lost as it turned edge-on went on
-    /// turning. Fewer, a pose fit that failed in the last frames, hold the last value, as the
-    /// gaps between poses do.
+    /// turning. Fewer, a pose fit that failed in the last frames, hold the last value (over the
+    /// gaps between poses the values run linearly from one pose's to the next).
     int max_trailing_hold = 5;
     /// A refined revolute joint to a static parent is tested against free motion (the hinge's
     /// poses times a slow drift, JointFitResult::free_motion_probability) and typed
