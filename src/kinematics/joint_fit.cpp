@@ -138,7 +138,12 @@ std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const
         if (ref >= 0) {
             const Pose T_ref_inv = poses->T_camera_body[static_cast<size_t>(ref)].inverse();
             for (int t = 0; t < d.frames; ++t) values[static_cast<size_t>(t)] = std::nan("");
-            // The values at the frames with a pose; t0, t1: the two latest such frames.
+            // The values at the frames with a pose; t1: the latest such frame, t0: the latest
+            // at least kRateBaseline frames before it (else the first), for the rate: from two
+            // consecutive poses one bad pose would set it (as the body poses' continuity gate
+            // takes its velocity over 5 frames).
+            constexpr int kRateBaseline = 5;
+            std::vector<int> posed;
             int t0 = -1, t1 = -1;
             for (int t = ref; t <= end; ++t) {
                 if (!poses->valid[static_cast<size_t>(t)]) continue;
@@ -146,7 +151,7 @@ std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const
                 double value = 0.0;
                 if (revolute) {
                     // The rotation's angle lies in [-pi, pi]: a wheel turns further. The turn
-                    // closest to the value the last two poses' rate predicts continues it: after
+                    // closest to the value the poses' recent rate predicts continues it: after
                     // a gap of 20 frames a wheel at 0.17 rad per frame has turned past pi, and
                     // the turn closest to the last value was one turn short.
                     const double angle = so3_log(M.linear()).dot(a);
@@ -172,8 +177,14 @@ std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const
                         values[static_cast<size_t>(t1)] +
                         (value - values[static_cast<size_t>(t1)]) * (g - t1) / (t - t1);
                 values[static_cast<size_t>(t)] = value;
-                t0 = t1;
+                posed.push_back(t);
                 t1 = t;
+                t0 = posed.size() > 1 ? posed.front() : -1;
+                for (auto it = posed.rbegin() + 1; it != posed.rend(); ++it)
+                    if (t1 - *it >= kRateBaseline) {
+                        t0 = *it;
+                        break;
+                    }
             }
             // After the last pose, up to max_trailing_hold frames hold its value (a fit that
             // failed in the last frames); beyond that (end < t1 never), unknown.

@@ -365,10 +365,12 @@ TEST(JointFit, PosesGiveAxisAndValues) {
 }
 
 /// A wheel of 8 features at 1.5-3.6 cm from its axis, rolling at 0.125 rad per frame: 7.4 rad
-/// in 60 frames; the fit of its trajectories with its poses where posed(t).
+/// in 60 frames; the fit of its trajectories with its poses where posed(t), the pose of frame
+/// `wrong_at` turned `wrong_by` [rad] further about the axis (a bad fit).
 template <class Posed>
 JointFitResult fit_wheel(const Eigen::Vector3d& a, const Eigen::Vector3d& p,
-                         const std::vector<double>& angles, Posed posed) {
+                         const std::vector<double>& angles, Posed posed,
+                         size_t wrong_at = ~size_t{0}, double wrong_by = 0.0) {
     const Eigen::Vector3d e1 = a.unitOrthogonal(), e2 = a.cross(e1);
     std::vector<Eigen::Vector3d> features;
     for (int i = 0; i < 8; ++i)
@@ -376,7 +378,9 @@ JointFitResult fit_wheel(const Eigen::Vector3d& a, const Eigen::Vector3d& p,
                            (0.015 + 0.003 * i) * (std::cos(0.8 * i) * e1 + std::sin(0.8 * i) * e2));
     const auto motion = revolute_motion(a, p, angles);
     RigidTrajectory poses;
-    for (size_t t = 0; t < motion.size(); ++t) poses.push_back(motion[t], posed(t));
+    for (size_t t = 0; t < motion.size(); ++t)
+        poses.push_back(
+            t == wrong_at ? test::rotation_about(a, p, wrong_by) * motion[t] : motion[t], posed(t));
     return fit_joint(test::apply_motion(features, motion), poses, JointFitConfig{});
 }
 
@@ -403,6 +407,22 @@ TEST(JointFit, WheelValuesContinueOverAGapInThePoses) {
     const JointFitResult r = fit_wheel(a, p, angles, [](size_t t) { return t < 17 || t > 44; });
     ASSERT_EQ(r.type, JointType::Revolute);
     expect_values(r.values, angles, 1e-6);
+}
+
+// The pose just before a gap of 24 frames (17-40) 30 deg off: the rate over the last two poses
+// (0.65 rad per frame instead of 0.125) would predict frame 41 12 rad ahead and choose a turn
+// 2 pi off; over 5 frames (0.23 rad per frame) the prediction stays within pi. Oracle: the
+// exact angles outside the bad pose and the gap it borders.
+TEST(JointFit, OneBadPoseBeforeAGapDoesNotChooseTheTurn) {
+    const Eigen::Vector3d a = Eigen::Vector3d(0.0, -0.44, 0.9).normalized(), p(0.1, 0.05, 0.9);
+    const auto angles = test::linspace(0.0, 59 * 0.125, 60);
+    const JointFitResult r = fit_wheel(
+        a, p, angles, [](size_t t) { return t < 17 || t > 40; }, 16, 30 * kDeg);
+    ASSERT_EQ(r.type, JointType::Revolute);
+    ASSERT_EQ(r.values.size(), angles.size());
+    for (size_t t = 0; t < angles.size(); ++t) {
+        if (t < 16 || t > 40) EXPECT_NEAR(r.values[t], angles[t], 1e-6) << t;
+    }
 }
 
 namespace {
