@@ -421,7 +421,8 @@ TEST(JointFit, OneBadPoseBeforeAGapDoesNotChooseTheTurn) {
     ASSERT_EQ(r.type, JointType::Revolute);
     ASSERT_EQ(r.values.size(), angles.size());
     for (size_t t = 0; t < angles.size(); ++t) {
-        if (t < 16 || t > 40) EXPECT_NEAR(r.values[t], angles[t], 1e-6) << t;
+        if (t >= 16 && t <= 40) continue;  // the bad pose and the gap it borders
+        EXPECT_NEAR(r.values[t], angles[t], 1e-6) << t;
     }
 }
 
