@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <sstream>
 
 #include "articulate/core/error.hpp"
@@ -69,7 +70,8 @@ std::string vec3(const Eigen::Vector3d& v) {
     return s.str();
 }
 
-void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
+void print_summary(const pipeline::PipelineResult& r, const kinematics::KinematicsConfig& kin,
+                   std::ostream& out) {
     out << "frames: " << r.tracks.num_frames() << "\n";
     out << "features: " << r.tracks.num_features() << " tracked, " << r.segmentation.num_dropped
         << " dropped\n";
@@ -107,8 +109,9 @@ void print_summary(const pipeline::PipelineResult& r, std::ostream& out) {
     if (r.num_undetermined_hinges > 0)
         out << "; " << r.num_undetermined_hinges
             << (r.num_undetermined_hinges == 1 ? " hinge" : " hinges")
-            << " typed disconnected, its axis undetermined by the trajectories (spread over 15 deg "
-               "or 10 cm)";
+            << " typed disconnected, its axis undetermined by the trajectories (spread over "
+            << kin.max_hinge_axis_std * 180.0 / std::numbers::pi << " deg or "
+            << kin.max_hinge_origin_std * 100.0 << " cm)";
     out << "\n";
     out << "bodies: " << r.model.bodies.size() << "\n";
     for (const Body& b : r.model.bodies)
@@ -220,7 +223,7 @@ int run_run(const RunOptions& options) {
         throw;
     }
 
-    print_summary(result, std::cout);
+    print_summary(result, config.kinematics, std::cout);
     if (options.timing) {
         double total = 0.0;
         const int frames = std::max(1, result.tracks.num_frames());
