@@ -45,6 +45,7 @@ struct RunOptions {
     std::optional<double> min_joint_inlier_share;
     std::optional<int> max_joint_check_passes;
     std::optional<double> min_piece_explained_share;
+    std::optional<double> max_piece_rotation;  ///< [rad]
     bool no_free_motion_test = false;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -145,10 +146,32 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, const FeatureTrac
         const auto [a, b] = kin.pair_ids[i];
         if (!groups_move(a, b)) unite(a, b);
     }
+    // How far the pair fit of a and b turns, as a revolute joint (0 when it is not one): the
+    // span of its angles over the frames with a value.
+    const auto pair_rotation = [&](int a, int b) {
+        for (size_t i = 0; i < kin.pairs.size(); ++i) {
+            const auto [p, c] = kin.pair_ids[i];
+            const kinematics::JointFitResult& r = kin.pairs[i];
+            if (!((p == a && c == b) || (p == b && c == a)) || !r.ok ||
+                r.type != JointType::Revolute)
+                continue;
+            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+            for (double v : r.values)
+                if (std::isfinite(v)) {
+                    lo = std::min(lo, v);
+                    hi = std::max(hi, v);
+                }
+            if (hi > lo) return hi - lo;
+        }
+        return 0.0;
+    };
     // A piece of another body: the greedy clustering splits a body whose features slide for part
     // of their tracks (a door turning edge-on), and the piece gets a joint of its own, tilted by
     // the features it holds, so that same_motion misses it. Its features still move with the
     // larger body: that body's poses explain most of them (the test of motion::assign_features).
+    // Not so a part that turns on it: a truck's wheel whose features lie near the hub follows the
+    // truck's poses within their tolerance over the few frames each feature is seen, and its
+    // joint to the truck, which turns by radians, tells it apart (max_piece_rotation).
     if (config.min_piece_explained_share > 0.0 &&
         static_cast<int>(poses.T_camera_body.size()) == num_bodies) {
         std::vector<int> size(static_cast<size_t>(num_bodies), 0);
@@ -160,7 +183,7 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, const FeatureTrac
             double best_share = config.min_piece_explained_share;
             for (int a = 1; a < num_bodies; ++a) {
                 if (a == b || size[static_cast<size_t>(a)] <= size[static_cast<size_t>(b)] ||
-                    groups_move(a, b))
+                    groups_move(a, b) || pair_rotation(a, b) > config.max_piece_rotation)
                     continue;
                 const double share =
                     motion::share_explained_by(tracks, labels, b, poses.T_camera_body[a],
@@ -324,6 +347,10 @@ bool Katz2013Config::is_valid(std::string* why) const {
     }
     if (!(min_piece_explained_share >= 0.0 && min_piece_explained_share <= 1.0)) {
         if (why) *why = "min_piece_explained_share must lie in [0, 1]";
+        return false;
+    }
+    if (!(max_piece_rotation > 0.0)) {
+        if (why) *why = "max_piece_rotation must be > 0 [rad]";
         return false;
     }
     if (max_joint_check_passes < 0) {

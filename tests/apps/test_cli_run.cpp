@@ -475,6 +475,40 @@ TEST(CliRun, TrucksRearWheelIsAHingeOnItsBody) {
     EXPECT_TRUE(missing["estimated_type"].is_null()) << missing.dump();
 }
 
+// The truck at seed 2 in 45 frames: its front wheel's features lie near the hub, and over the
+// few frames each is seen their paths stay within 2 cm of the truck's motion, so the truck's
+// poses explain 65 % of them and the merge of pieces (--min-piece-explained-share) would take
+// the wheel into the truck; its joint to the truck turns by 2.1 rad, which no piece does
+// (Katz2013Config::max_piece_rotation, 0.5 rad), and it stays a body, hinged within the target
+// (measured 0.40 deg, 1.8 mm). Without the limit (--max-piece-rotation 100, the oracle that the
+// test can fail) the front wheel is missing.
+TEST(CliRun, AWheelIsNoPieceOfTheTruck) {
+    TempDir dir;
+    const auto sim = run_cli(
+        {"simulate", "truck", "--out", (dir / "seq").string(), "--seed", "2", "--frames", "45"});
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+    const auto front_wheel = [](const nlohmann::json& j) {
+        for (const auto& joint : j["joints"])
+            if (joint["child"] == 2) return joint;
+        return nlohmann::json();
+    };
+    const auto r = run_cli(
+        {"run", (dir / "seq").string(), "--out", (dir / "res").string(), "--overlay-every", "0"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json wheel = front_wheel(eval_run(dir / "res", dir / "seq"));
+    ASSERT_EQ(wheel["estimated_type"], "revolute") << wheel.dump();
+    EXPECT_EQ(wheel["parent"], 1);
+    EXPECT_LT(wheel["axis_angle_error_deg"].get<double>(), 2.0);
+    EXPECT_LT(wheel["axis_position_error_m"].get<double>(), 0.01);
+
+    const auto merged = run_cli({"run", (dir / "seq").string(), "--out", (dir / "merged").string(),
+                                 "--overlay-every", "0", "--max-piece-rotation", "100"});
+    ASSERT_EQ(merged.exit_code, 0) << merged.err;
+    const nlohmann::json missing = front_wheel(eval_run(dir / "merged", dir / "seq"));
+    ASSERT_FALSE(missing.is_null());
+    EXPECT_TRUE(missing["estimated_type"].is_null()) << missing.dump();
+}
+
 // The PartNet microwave at seed 1, 45 frames, twice the default noise: the check against the
 // joints finds six features off them, four of the door's and two of the turntable's (18
 // features). Left out, the turntable's joint becomes prismatic, so the pass changed the tree;
@@ -710,6 +744,7 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
           std::tuple{"--min-joint-inlier-share", "-0.2", "joint_check: min_share"},
           std::tuple{"--max-joint-check-passes", "-1", "max_joint_check_passes"},
           std::tuple{"--min-piece-explained-share", "1.2", "min_piece_explained_share"},
+          std::tuple{"--max-piece-rotation", "0", "max_piece_rotation"},
           std::tuple{"--motion-boost", "0.5", "motion_boost must be in [1, 100]"},
           std::tuple{"--motion-boost", "inf", "motion_boost must be in [1, 100]"}}) {
         r = run_cli(

@@ -44,6 +44,14 @@ struct Katz2013Config {
     /// the simulated doors the door's pieces measured 0.69-1.00, separate parts (a laptop's lid
     /// and base, drawers, a cabinet's drawer and door) at most 0.31.
     double min_piece_explained_share = 0.6;
+    /// [rad] ... unless its own joint to that body is revolute and turns by more than this
+    /// over the sequence: a piece moves with its body, a wheel turns on it. A truck's wheel
+    /// with features near its hub (their paths within 2 cm of the truck's motion over their
+    /// few frames) was merged into the truck at 0.63-6.8 rad of turning; the revolute pieces
+    /// of the simulated suite (of drawers, a clutter box, a wheel; of doors tracked with a
+    /// 21 px window) turned 0.06-0.33 rad against the body they were merged into
+    /// (BENCHMARK.md, "Wheels are not pieces of the truck").
+    double max_piece_rotation = 0.5;
     /// Rounds of motion::assign_features (features their body's poses do not explain left
     /// out, still ones given back to the background) and estimating the poses again.
     int max_outlier_passes = 3;
