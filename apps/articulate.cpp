@@ -122,8 +122,9 @@ void add_run(CLI::App& app, Action& action) {
                     "share of its features: a piece the clustering split off a door turning "
                     "edge-on (default 0.6; 0: off)");
     cmd->add_option("--max-piece-rotation", opts->max_piece_rotation,
-                    "... unless its revolute joint to that body turns by more than this [rad]: "
-                    "a wheel turns on the truck, a piece moves with it (default 0.5)");
+                    "no such merge when the body's revolute joint to the larger one turns by "
+                    "more than this [rad]: a wheel turns on the truck, a piece moves with it "
+                    "(default 0.5)");
     cmd->add_flag("--no-free-motion-test", opts->no_free_motion_test,
                   "keep a revolute joint to the static body even when free motion (the "
                   "hinge's poses with a slow drift) explains the child better: a body pushed "
