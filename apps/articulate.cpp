@@ -123,8 +123,8 @@ void add_run(CLI::App& app, Action& action) {
                     "edge-on (default 0.6; 0: off)");
     cmd->add_option("--max-piece-rotation", opts->max_piece_rotation,
                     "no such merge when the body's revolute joint to the larger one turns by "
-                    "more than this [rad]: a wheel turns on the truck, a piece moves with it "
-                    "(default 0.5)");
+                    "more than this [rad] and its poses explain less than 90 % of the features: "
+                    "a wheel turns on the truck, a piece moves with it (default 0.5)");
     cmd->add_flag("--no-free-motion-test", opts->no_free_motion_test,
                   "keep a revolute joint to the static body even when free motion (the "
                   "hinge's poses with a slow drift) explains the child better: a body pushed "

@@ -178,16 +178,23 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, const FeatureTrac
         for (int l : labels)
             if (l >= 0 && l < num_bodies) ++size[static_cast<size_t>(l)];
         constexpr double kFeatureShare = 0.8;  // Katz's fitness, as assign_features
+        // A body the larger one's poses explain wholly is a piece whatever its own joint says:
+        // the poses of a few features along a line (a thin part's edge) turn about that line
+        // without moving them (the PartNet eyeglasses: 11 features all explained by a larger
+        // part's poses, their own joint to it turning 2.2 rad). The wheels measured 0.61-0.80.
+        constexpr double kWhollyExplained = 0.9;
         for (int b = 1; b < num_bodies; ++b) {
             int best = -1;
             double best_share = config.min_piece_explained_share;
             for (int a = 1; a < num_bodies; ++a) {
                 if (a == b || size[static_cast<size_t>(a)] <= size[static_cast<size_t>(b)] ||
-                    groups_move(a, b) || pair_rotation(a, b) > config.max_piece_rotation)
+                    groups_move(a, b))
                     continue;
                 const double share =
                     motion::share_explained_by(tracks, labels, b, poses.T_camera_body[a],
                                                config.motion, kFeatureShare);
+                if (share < kWhollyExplained && pair_rotation(a, b) > config.max_piece_rotation)
+                    continue;
                 if (share >= best_share) {
                     best_share = share;
                     best = a;

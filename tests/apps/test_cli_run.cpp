@@ -509,6 +509,30 @@ TEST(CliRun, AWheelIsNoPieceOfTheTruck) {
     EXPECT_TRUE(missing["estimated_type"].is_null()) << missing.dump();
 }
 
+// The PartNet eyeglasses (seed 1, 45 frames per joint): the clustering splits 11 features off
+// one of the parts, all of them explained by that part's poses, while the piece's own poses,
+// from features along a thin edge, turn about it by 2.2 rad. A body explained wholly (90 % or
+// more) is merged as a piece whatever its own joint turns (Katz2013Config::max_piece_rotation's
+// exception): 3 bodies, as without the rotation limit; without the merge of pieces
+// (--min-piece-explained-share 0, the oracle that the test can fail) the piece is a fourth.
+TEST(CliRun, APieceTheLargerBodyExplainsWhollyIsMergedWhateverItsJoint) {
+    ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/EyeGlasses/101284/mobility.urdf");
+    TempDir dir;
+    const auto sim = run_cli({"simulate", "--urdf", urdf.string(), "--out", (dir / "seq").string(),
+                              "--frames", "135", "--seed", "1"});
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+    for (const char* share : {"0.6", "0"}) {
+        const fs::path out = dir / (std::string("res_") + share);
+        const auto r = run_cli({"run", (dir / "seq").string(), "--out", out.string(),
+                                "--overlay-every", "0", "--min-piece-explained-share", share});
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_EQ(io::read_model_json(out / "model.json").bodies.size(),
+                  std::string(share) == "0" ? 4u : 3u)
+            << share << "\n"
+            << r.out;
+    }
+}
+
 // The PartNet microwave at seed 1, 45 frames, twice the default noise: the check against the
 // joints finds six features off them, four of the door's and two of the turntable's (18
 // features). Left out, the turntable's joint becomes prismatic, so the pass changed the tree;

@@ -45,7 +45,8 @@ struct Katz2013Config {
     /// and base, drawers, a cabinet's drawer and door) at most 0.31.
     double min_piece_explained_share = 0.6;
     /// [rad] ... unless its own joint to that body is revolute and turns by more than this
-    /// over the sequence: a piece moves with its body, a wheel turns on it. A truck's wheel
+    /// over the sequence, and the body's poses explain less than 90 % of its features: a
+    /// piece moves with its body, a wheel turns on it. A truck's wheel
     /// with features near its hub (their paths within 2 cm of the truck's motion over their
     /// few frames) was merged into the truck at 0.63-6.8 rad of turning; the revolute pieces
     /// of the simulated suite (of drawers, a clutter box, a wheel; of doors tracked with a
