@@ -45,6 +45,13 @@ void add_pipeline_tuning(CLI::App* cmd, PipelineTuning& tuning, const std::strin
                         "grid cells where the image changed since the last frame get this many "
                         "times their share of new corners, so that moving parts carry more "
                         "features (default 4; 1: off; at most 100)");
+    cmd->add_option("--max-piece-rotation", tuning.max_piece_rotation,
+                    prefix +
+                        "a moving body is not merged into a larger one as a piece of it "
+                        "(--min-piece-explained-share) when its revolute joint to it turns by "
+                        "more than this [rad] and the larger one's poses explain less than 90 % "
+                        "of its features: a wheel turns on the truck, a piece moves with it "
+                        "(default 0.5)");
 }
 
 /// --colour-topic / --depth-topic: a ROS bag's topics instead of the ones the reader chooses.
@@ -121,10 +128,6 @@ void add_run(CLI::App& app, Action& action) {
                     "merge a moving body into a larger one whose poses explain at least this "
                     "share of its features: a piece the clustering split off a door turning "
                     "edge-on (default 0.6; 0: off)");
-    cmd->add_option("--max-piece-rotation", opts->max_piece_rotation,
-                    "no such merge when the body's revolute joint to the larger one turns by "
-                    "more than this [rad] and its poses explain less than 90 % of the features: "
-                    "a wheel turns on the truck, a piece moves with it (default 0.5)");
     cmd->add_flag("--no-free-motion-test", opts->no_free_motion_test,
                   "keep a revolute joint to the static body even when free motion (the "
                   "hinge's poses with a slow drift) explains the child better: a body pushed "

@@ -23,6 +23,7 @@ struct PipelineTuning {
     std::optional<double> min_cluster_fraction;  ///< smallest cluster as a share of the features
     std::optional<int> klt_window;               ///< [px] Lucas-Kanade window
     std::optional<double> motion_boost;          ///< detection share of cells that changed (1: off)
+    std::optional<double> max_piece_rotation;    ///< [rad] a piece's joint turns at most this
 };
 
 struct RunOptions {
@@ -45,7 +46,6 @@ struct RunOptions {
     std::optional<double> min_joint_inlier_share;
     std::optional<int> max_joint_check_passes;
     std::optional<double> min_piece_explained_share;
-    std::optional<double> max_piece_rotation;  ///< [rad]
     bool no_free_motion_test = false;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;

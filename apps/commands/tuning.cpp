@@ -9,6 +9,7 @@ void apply_tuning(const PipelineTuning& t, pipeline::Katz2013Config& c) {
     // The SIFT mode follows its features between keyframes with the same Lucas-Kanade tracker.
     if (t.klt_window) c.klt.window_size = c.sift.klt.window_size = *t.klt_window;
     if (t.motion_boost) c.klt.motion_boost = c.sift.klt.motion_boost = *t.motion_boost;
+    if (t.max_piece_rotation) c.max_piece_rotation = *t.max_piece_rotation;
 }
 
 std::string describe_tuning(const PipelineTuning& t) {
@@ -19,6 +20,7 @@ std::string describe_tuning(const PipelineTuning& t) {
     if (t.min_cluster_fraction) add("--min-cluster-fraction", *t.min_cluster_fraction);
     if (t.klt_window) add("--klt-window", *t.klt_window);
     if (t.motion_boost) add("--motion-boost", *t.motion_boost);
+    if (t.max_piece_rotation) add("--max-piece-rotation", *t.max_piece_rotation);
     return s.str();
 }
 

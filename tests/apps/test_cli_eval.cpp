@@ -179,22 +179,31 @@ TEST(CliEval, SuiteWithAnotherClusterShareSaysSo) {
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_EQ(r.out.rfind("Pipeline with --min-cluster-fraction 0.01\n", 0), 0u) << r.out;
     EXPECT_EQ(nlohmann::json::parse(test::read_text(dir / "s.json"))["min_cluster_fraction"], 0.01);
-    const auto three = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
-                                      "--min-cluster-fraction", "0.01", "--klt-window", "11",
-                                      "--motion-boost", "1", "--json", (dir / "t.json").string()});
+    const auto three =
+        test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
+                       "--min-cluster-fraction", "0.01", "--klt-window", "11", "--motion-boost",
+                       "1", "--max-piece-rotation", "100", "--json", (dir / "t.json").string()});
     EXPECT_EQ(three.exit_code, 1) << three.err;
-    EXPECT_EQ(
-        three.out.rfind(
-            "Pipeline with --min-cluster-fraction 0.01 --klt-window 11 --motion-boost 1\n", 0),
-        0u)
+    EXPECT_EQ(three.out.rfind("Pipeline with --min-cluster-fraction 0.01 --klt-window 11 "
+                              "--motion-boost 1 --max-piece-rotation 100\n",
+                              0),
+              0u)
         << three.out;
     const nlohmann::json t = nlohmann::json::parse(test::read_text(dir / "t.json"));
     EXPECT_EQ(t["klt_window"], 11);
     EXPECT_EQ(t["motion_boost"], 1.0);
+    EXPECT_EQ(t["max_piece_rotation"], 100.0);
     const auto bad = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
                                     "--motion-boost", "0.5", "--json", (dir / "b.json").string()});
     EXPECT_EQ(bad.exit_code, 2);
     EXPECT_NE(bad.err.find("motion_boost must be in [1, 100]"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "b.json"));
+    const auto bad_rotation =
+        test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
+                       "--max-piece-rotation", "0", "--json", (dir / "b.json").string()});
+    EXPECT_EQ(bad_rotation.exit_code, 2);
+    EXPECT_NE(bad_rotation.err.find("max_piece_rotation must be > 0"), std::string::npos)
+        << bad_rotation.err;
     EXPECT_FALSE(fs::exists(dir / "b.json"));
     const auto d = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
                                   "--json", (dir / "d.json").string()});
