@@ -143,7 +143,8 @@ std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const
             // consecutive poses one bad pose would set it (as the body poses' continuity gate
             // takes its velocity over 5 frames).
             constexpr int kRateBaseline = 5;
-            std::vector<int> posed;
+            std::vector<int> posed;  // increasing
+            size_t k0 = 0;           // posed[k0]: t0 once there are two poses
             int t0 = -1, t1 = -1;
             for (int t = ref; t <= end; ++t) {
                 if (!poses->valid[static_cast<size_t>(t)]) continue;
@@ -179,12 +180,9 @@ std::vector<double> joint_values(JointType type, const Eigen::Vector3d& a, const
                 values[static_cast<size_t>(t)] = value;
                 posed.push_back(t);
                 t1 = t;
-                t0 = posed.size() > 1 ? posed.front() : -1;
-                for (auto it = posed.rbegin() + 1; it != posed.rend(); ++it)
-                    if (t1 - *it >= kRateBaseline) {
-                        t0 = *it;
-                        break;
-                    }
+                // t1 only grows, so the latest pose kRateBaseline frames back only moves on.
+                while (k0 + 2 < posed.size() && t1 - posed[k0 + 1] >= kRateBaseline) ++k0;
+                t0 = posed.size() > 1 ? posed[k0] : -1;
             }
             // After the last pose, up to max_trailing_hold frames hold its value (a fit that
             // failed in the last frames); beyond that (end < t1 never), unknown.
@@ -312,7 +310,7 @@ void set_geometry(JointFitResult& result, const Eigen::Vector3d& axis, const Eig
     }
     result.values =
         joint_values(result.type, result.axis, point, d, poses, config.max_trailing_hold);
-    const auto range = detail::finite_range(result.values);
+    const auto range = finite_range(result.values);
     if (range && std::abs(range->first) > std::abs(range->second)) {  // largest excursion positive
         result.axis = -result.axis;
         for (double& x : result.values) x = -x;
@@ -459,7 +457,7 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
         return;
     // It refines angles, it does not find them: without a turn in the values (no poses in the
     // frames the child moved) the circles' axis stays.
-    const auto range = detail::finite_range(result.values);
+    const auto range = finite_range(result.values);
     if (!range || range->second - range->first < config.min_rotation_for_poses) return;
     // The angles to start from in every frame: before the child's first pose the angle there,
     // after its last the angle there (its features seen then still hold on the hinge).

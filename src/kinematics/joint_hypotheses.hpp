@@ -116,17 +116,4 @@ Hypothesis prismatic_hypothesis(const Data& d, const JointFitConfig& config, con
 Hypothesis revolute_hypothesis(const Data& d, const JointFitConfig& config, const Density& dens,
                                const RigidTrajectory* poses);
 
-/// The smallest and largest finite value (joint values are NaN in the frames before the child's
-/// first pose); nullopt when there is none.
-inline std::optional<std::pair<double, double>> finite_range(const std::vector<double>& v) {
-    std::optional<std::pair<double, double>> r;
-    for (double x : v) {
-        if (!std::isfinite(x)) continue;
-        if (!r) r = std::pair{x, x};
-        r->first = std::min(r->first, x);
-        r->second = std::max(r->second, x);
-    }
-    return r;
-}
-
 }  // namespace articulate::kinematics::detail

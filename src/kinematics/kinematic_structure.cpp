@@ -141,7 +141,7 @@ Joint to_model_joint(int parent, int child, const JointFitResult& fit,
     j.axis = (T.linear() * fit.axis).normalized();
     j.origin = T * fit.origin;
     if (j.type == JointType::Revolute || j.type == JointType::Prismatic)
-        if (const auto range = detail::finite_range(j.values))
+        if (const auto range = finite_range(j.values))
             j.limits = std::array<double, 2>{range->first, range->second};
     return j;
 }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -155,13 +154,9 @@ int merge_rigid_pairs(const kinematics::KinematicsResult& kin, const FeatureTrac
             if (!((p == a && c == b) || (p == b && c == a)) || !r.ok ||
                 r.type != JointType::Revolute)
                 continue;
-            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-            for (double v : r.values)
-                if (std::isfinite(v)) {
-                    lo = std::min(lo, v);
-                    hi = std::max(hi, v);
-                }
-            if (hi > lo) return hi - lo;
+            if (const auto range = kinematics::finite_range(r.values);
+                range && range->second > range->first)
+                return range->second - range->first;
         }
         return 0.0;
     };

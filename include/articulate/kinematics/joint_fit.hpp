@@ -6,10 +6,14 @@
 // selection over residual likelihoods with a BIC penalty (Sturm, Stachniss, Burgard, JAIR 2011,
 // Sec. 4); docs/kinematics.md derives the likelihoods.
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "articulate/core/kinematic_model.hpp"
@@ -144,5 +148,18 @@ void retype_disconnected(JointFitResult& result);
 JointFitResult fit_joint(
     const std::vector<std::vector<Eigen::Vector3d>>& child_trajectories_in_parent,
     const RigidTrajectory& T_parent_child, const JointFitConfig& config);
+
+/// The smallest and largest finite value of joint values (NaN in the frames before the child's
+/// first pose and after its last); nullopt when there is none.
+inline std::optional<std::pair<double, double>> finite_range(const std::vector<double>& v) {
+    std::optional<std::pair<double, double>> r;
+    for (double x : v) {
+        if (!std::isfinite(x)) continue;
+        if (!r) r = std::pair{x, x};
+        r->first = std::min(r->first, x);
+        r->second = std::max(r->second, x);
+    }
+    return r;
+}
 
 }  // namespace articulate::kinematics
