@@ -50,6 +50,15 @@ Data select_trajectories(const std::vector<Traj>& in, const JointFitConfig& conf
     return keyframe_data(std::move(trajs), choice.centroid, frames, config);
 }
 
+/// The trajectories of the revolute refinement (JointFitConfig::max_hinge_trajectories),
+/// chosen as the fit's; the fit's own when it took every usable one already.
+Data hinge_data(const std::vector<Traj>& in, const Data& fitted, const JointFitConfig& config) {
+    if (!detail::hinge_takes_others(fitted.trajs.size(), config)) return fitted;
+    JointFitConfig c = config;
+    c.max_trajectories = config.max_hinge_trajectories;
+    return select_trajectories(in, c);
+}
+
 Data keyframe_data(std::vector<const Traj*> trajs, const Eigen::Vector3d& centroid, int frames,
                    const JointFitConfig& config) {
     Data d;
@@ -445,6 +454,10 @@ void hinge_spread(const std::vector<detail::KeyTrajectory>& key, const std::vect
     result.origin_std = std::sqrt(offset2 / n);
 }
 
+/// refine: a trajectory is off the hinge only beyond this many times the median trajectory's
+/// median residual (and JointFitConfig::max_hinge_trajectory_residual).
+constexpr double kTypicalResidualFactor = 3.0;
+
 /// A revolute joint's axis from every trajectory under the hinge constraint
 /// (detail::refine_revolute), started from the fitted axis and joint values: the poses' screw
 /// axis carries their errors (features that slid along a door's edge tilt every frame's fit
@@ -452,7 +465,7 @@ void hinge_spread(const std::vector<detail::KeyTrajectory>& key, const std::vect
 /// but for the free-motion test at the end (a child of the static body only).
 void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& config,
             JointFitResult& result, bool static_parent = true) {
-    if (!result.ok || result.type != JointType::Revolute || !config.refine || d.trajs.size() < 3 ||
+    if (!result.ok || result.type != JointType::Revolute || !config.refine || d.key.size() < 3 ||
         result.values.empty())
         return;
     // It refines angles, it does not find them: without a turn in the values (no poses in the
@@ -467,14 +480,54 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
     std::fill(angles.begin(), first, *first);
     const auto last = std::find_if(angles.rbegin(), angles.rend(), finite);
     std::fill(angles.rbegin(), last, *last);
-    const detail::RevoluteRefinement r = detail::refine_revolute(
-        d.key, angles, {result.axis, result.origin}, config.noise_sigma,
-        config.inlier_threshold / config.noise_sigma, config.max_hinge_observations, static_parent);
-    if (!r.ok) return;
-    set_geometry(result, r.axis.direction, r.axis.point, d, poses, config);
+    const double loss_scale = config.inlier_threshold / config.noise_sigma;
+    const detail::RevoluteRefinement all =
+        detail::refine_revolute(d.key, angles, {result.axis, result.origin}, config.noise_sigma,
+                                loss_scale, config.max_hinge_observations, static_parent);
+    if (!all.ok) return;
+    // Trajectories off the refined hinge are left out and the hinge refined again from it; when
+    // they are more than half, the hinge is more likely wrong than they. Where the hinge lies
+    // comes from the trajectories on it; whether the child moves on a hinge at all (the
+    // free-motion test below) from all of them: left out, the evidence against the hinge would
+    // go with them (a laptop lid pushed over the table, its features on the hinge kept, came
+    // out hinged to the table).
+    const detail::RevoluteRefinement* hinge = &all;
+    const std::vector<detail::KeyTrajectory>* key = &d.key;
+    detail::RevoluteRefinement again;
+    std::vector<detail::KeyTrajectory> on_hinge;
+    if (config.max_hinge_trajectory_residual > 0.0) {
+        // Farther away the depth noise alone takes good trajectories past 1 cm (a PartNet box
+        // at 3.7 m: medians of 4-10 mm): the limit is at least kTypicalResidualFactor times the
+        // typical trajectory's.
+        std::vector<double> medians;
+        for (double m : all.median_residual)
+            if (std::isfinite(m)) medians.push_back(m);
+        double limit = config.max_hinge_trajectory_residual;
+        if (!medians.empty()) {
+            std::nth_element(medians.begin(),
+                             medians.begin() + static_cast<long>(medians.size() / 2),
+                             medians.end());
+            limit = std::max(limit, kTypicalResidualFactor * medians[medians.size() / 2]);
+        }
+        for (size_t i = 0; i < d.key.size(); ++i)
+            if (!(all.median_residual[i] > limit)) on_hinge.push_back(d.key[i]);
+        if (on_hinge.size() < d.key.size() && on_hinge.size() >= 3 &&
+            2 * on_hinge.size() >= d.key.size()) {
+            again = detail::refine_revolute(on_hinge, angles, all.axis, config.noise_sigma,
+                                            loss_scale, config.max_hinge_observations, false);
+            if (again.ok) {
+                result.num_trajectories_off_hinge =
+                    static_cast<int>(d.key.size() - on_hinge.size());
+                hinge = &again;
+                key = &on_hinge;
+            }
+        }
+    }
+    result.num_hinge_trajectories = static_cast<int>(key->size());
+    set_geometry(result, hinge->axis.direction, hinge->axis.point, d, poses, config);
     result.axis_refined = true;
-    result.num_off_hinge = r.num_discounted;
-    if (config.hinge_resamples > 0) hinge_spread(d.key, angles, r.axis, config, result);
+    result.num_off_hinge = hinge->num_discounted;
+    if (config.hinge_resamples > 0) hinge_spread(*key, angles, hinge->axis, config, result);
 
     // The hinge against free motion (Katz 2013's "else disconnected" as a model of its own),
     // for a child of the static body: a body pushed and turned on the table draws smooth arcs
@@ -485,7 +538,7 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
     // base.
     if (!static_parent) return;
     const double delta_bic =
-        detail::free_motion_bic_difference(r, config.free_motion_min_sigma, kFreeMotionLossScale);
+        detail::free_motion_bic_difference(all, config.free_motion_min_sigma, kFreeMotionLossScale);
     if (!std::isfinite(delta_bic)) return;
     result.free_motion_probability = 1.0 / (1.0 + std::exp(std::min(0.5 * delta_bic, 700.0)));
     if (config.test_free_motion) apply_free_motion(result);
@@ -512,6 +565,7 @@ void retype_disconnected(JointFitResult& result) {
     result.confidence = result.probabilities[JointType::Disconnected];
     result.axis_refined = false;
     result.num_off_hinge = 0;
+    result.num_hinge_trajectories = result.num_trajectories_off_hinge = 0;
     result.axis_std = result.origin_std = std::numeric_limits<double>::quiet_NaN();
     result.radius = 0.0;
     result.travel = 0.0;
@@ -541,6 +595,9 @@ bool JointFitConfig::is_valid(std::string* why) const {
     if (!(max_prismatic_rotation >= 0.0))
         return fail("max_prismatic_rotation must be >= 0 [rad] (infinity: always tested)");
     if (max_hinge_observations < 12) return fail("max_hinge_observations must be at least 12");
+    if (max_hinge_trajectories < 3) return fail("max_hinge_trajectories must be at least 3");
+    if (!(max_hinge_trajectory_residual >= 0.0))
+        return fail("max_hinge_trajectory_residual must be >= 0 [m] (0: off)");
     return true;
 }
 
@@ -592,6 +649,21 @@ JointFitResult fit_joint_chosen(const std::vector<Traj>& chosen, const Trajector
     return result;
 }
 
+bool hinge_takes_others(size_t fitted, const JointFitConfig& config) {
+    // A fit that chose fewer than it could took every usable trajectory: more would add none.
+    return config.max_hinge_trajectories != config.max_trajectories &&
+           !(config.max_hinge_trajectories > config.max_trajectories &&
+             fitted < static_cast<size_t>(config.max_trajectories));
+}
+
+Data chosen_data(const std::vector<Traj>& chosen, const TrajectoryChoice& choice, int frames,
+                 const JointFitConfig& config) {
+    std::vector<const Traj*> trajs;
+    for (const Traj& t : chosen) trajs.push_back(&t);
+    return config.is_valid() ? keyframe_data(std::move(trajs), choice.centroid, frames, config)
+                             : Data{};
+}
+
 void refine_joint_chosen(const Data& data, const RigidTrajectory& T_parent_child,
                          const JointFitConfig& config, JointFitResult& result, bool static_parent) {
     if (!config.is_valid()) return;
@@ -608,7 +680,9 @@ JointFitResult fit_joint(const std::vector<Traj>& child_trajectories_in_parent,
     // the refinement.
     const std::optional<RigidTrajectory> poses = motion_of_features(d, config);
     JointFitResult result = fit(d, poses ? &*poses : nullptr, config);
-    refine(d, poses ? &*poses : nullptr, config, result);
+    if (result.type == JointType::Revolute)
+        refine(hinge_data(child_trajectories_in_parent, d, config), poses ? &*poses : nullptr,
+               config, result);
     return result;
 }
 
@@ -617,7 +691,9 @@ JointFitResult fit_joint(const std::vector<Traj>& child_trajectories_in_parent,
     const Data d =
         config.is_valid() ? select_trajectories(child_trajectories_in_parent, config) : Data{};
     JointFitResult result = fit(d, &T_parent_child, config);
-    refine(d, &T_parent_child, config, result);
+    if (result.type == JointType::Revolute)
+        refine(hinge_data(child_trajectories_in_parent, d, config), &T_parent_child, config,
+               result);
     return result;
 }
 

@@ -58,6 +58,8 @@ FrameBits observed_frames(const FeatureTracks& tracks, const std::vector<int>& f
 struct ChildInParent {
     std::vector<Traj> chosen;
     detail::TrajectoryChoice choice;
+    std::vector<int> counts;             ///< per child feature: frames usable
+    std::vector<Eigen::Vector3d> first;  ///< per child feature: first usable point
     detail::Data data;         ///< the fit's keyframes (pointing into `chosen`)
     RigidTrajectory relative;  ///< T_parent_child
 };
@@ -303,9 +305,26 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
             // Only the joints of the tree get the revolute axis refinement (it costs more than
             // the rest of a pair's fit); the tree was chosen on the fits without it.
             if (const auto in = revolute_inputs.find({best_u, best_v});
-                in != revolute_inputs.end() && r.type == JointType::Revolute)
-                detail::refine_joint_chosen(in->second->data, in->second->relative, config.joint, r,
-                                            best_u == 0);
+                in != revolute_inputs.end() && r.type == JointType::Revolute) {
+                // The refinement takes more of the child's trajectories than the fit
+                // (JointFitConfig::max_hinge_trajectories), mapped into the parent's frame now
+                // that the joint is in the tree.
+                const ChildInParent& fit_input = *in->second;
+                const JointFitConfig& jc = config.joint;
+                if (detail::hinge_takes_others(fit_input.chosen.size(), jc)) {
+                    JointFitConfig hinge = jc;
+                    hinge.max_trajectories = jc.max_hinge_trajectories;
+                    const ChildInParent wide = child_in_parent(
+                        tracks, members[static_cast<size_t>(best_v)], observed.at(best_v),
+                        T_camera_body[static_cast<size_t>(best_u)], hinge);
+                    detail::refine_joint_chosen(
+                        detail::chosen_data(wide.chosen, wide.choice, tracks.num_frames(), jc),
+                        fit_input.relative, jc, r, best_u == 0);
+                } else {
+                    detail::refine_joint_chosen(fit_input.data, fit_input.relative, jc, r,
+                                                best_u == 0);
+                }
+            }
             result.model.joints.push_back(
                 to_model_joint(best_u, best_v, r, T_camera_body[static_cast<size_t>(best_u)]));
         } else {

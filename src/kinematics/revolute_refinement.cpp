@@ -504,9 +504,21 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
     out.num_observations = static_cast<int>(obs.size());
     rotations(a, th);
     const Eigen::Vector3d p = refined.point;
-    for (const Obs& o : obs)
-        out.num_discounted +=
-            inv_sigma * (o.y - p - rotation_of(o) * (x[o.traj] - p)).norm() > loss_scale ? 1 : 0;
+    std::vector<double> e(obs.size());
+    for (size_t u = 0; u < obs.size(); ++u) {
+        const Obs& o = obs[u];
+        e[u] = (o.y - p - rotation_of(o) * (x[o.traj] - p)).norm();
+        out.num_discounted += inv_sigma * e[u] > loss_scale ? 1 : 0;
+    }
+    out.median_residual.assign(N, std::nan(""));
+    for (size_t i = 0; i < N; ++i) {
+        if (first[i + 1] == first[i]) continue;
+        const auto begin = e.begin() + static_cast<long>(first[i]);
+        const auto end = e.begin() + static_cast<long>(first[i + 1]);
+        const auto middle = begin + (end - begin) / 2;
+        std::nth_element(begin, middle, end);
+        out.median_residual[i] = *middle;
+    }
     if (!with_free_motion) return out;
     // The free-motion alternative, from the hinge's solution.
     out.num_frames = K + 1;

@@ -23,6 +23,9 @@ struct RevoluteRefinement {
     /// Observations more than `loss_scale` noise sigmas off the refined model: the ones the
     /// Cauchy loss discounted.
     int num_discounted = 0;
+    /// Per trajectory (index as `trajectories`): the median distance [m] of its observations
+    /// from the refined model; NaN for a trajectory none of whose observations took part.
+    std::vector<double> median_residual;
     /// The free-motion alternative on the same observations: the hinge's poses times a slow
     /// drift (a polynomial in time per coordinate of a small motion, drift_residuals in the
     /// source). Per observation its squared residual [m^2] under the hinge and under free motion,

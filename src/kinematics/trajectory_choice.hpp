@@ -33,6 +33,15 @@ JointFitResult fit_joint_chosen(const std::vector<std::vector<Eigen::Vector3d>>&
                                 const RigidTrajectory& T_parent_child, const JointFitConfig& config,
                                 Data* keep = nullptr);
 
+/// Whether the revolute refinement takes other trajectories than a fit that chose `fitted` of
+/// them (JointFitConfig::max_hinge_trajectories against max_trajectories).
+bool hinge_takes_others(size_t fitted, const JointFitConfig& config);
+
+/// The keyframe data fit_joint_chosen fits, without the fit (it points into `chosen`): of the
+/// revolute refinement's trajectories when they are others than the fit's.
+Data chosen_data(const std::vector<std::vector<Eigen::Vector3d>>& chosen,
+                 const TrajectoryChoice& choice, int frames, const JointFitConfig& config);
+
 /// The revolute axis of a fit_joint_chosen result refined from the same trajectories under the
 /// hinge constraint (what fit_joint does after its fit); other types are left as they are.
 /// Separate, so that estimate_kinematics refines only the joints of its tree. static_parent:

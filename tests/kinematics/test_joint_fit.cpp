@@ -92,7 +92,18 @@ TEST(JointFit, RevoluteDoorFeaturesExact) {
     EXPECT_LT(test::axis_angle_deg(r.axis, a) * kDeg, 1e-9);
     EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 1e-9);
     EXPECT_EQ(r.num_trajectories, JointFitConfig{}.max_trajectories);
+    // The hinge refinement takes the fit's 24 (max_hinge_trajectories), none off the hinge;
+    // with up to 100 it takes all 30.
+    EXPECT_TRUE(r.axis_refined);
+    EXPECT_EQ(r.num_hinge_trajectories, JointFitConfig{}.max_hinge_trajectories);
+    EXPECT_EQ(r.num_trajectories_off_hinge, 0);
     expect_values(r.values, angles, 1e-9);
+    JointFitConfig wide;
+    wide.max_hinge_trajectories = 100;
+    const JointFitResult all =
+        fit_joint(test::apply_motion(features, revolute_motion(a, p, angles)), wide);
+    EXPECT_EQ(all.num_hinge_trajectories, 30);
+    EXPECT_LT(test::line_distance(all.origin, all.axis, p, a), 1e-9);
 }
 
 // The book's cover: a feature near the hinge is tracked through all 60 frames while the
@@ -515,15 +526,30 @@ TEST(JointFit, TiltedPosesAndSlidingFeaturesDoNotTiltTheAxis) {
             trajs.push_back(slide);
         }
         const std::vector<Traj> measured = test::kinect_measure(trajs, rng);
-        const JointFitResult r = fit_joint(measured, poses, JointFitConfig{});
+        // All 30 in the hinge refinement (the fit takes 24 of them, 3 of the slipping ones).
+        JointFitConfig all_30;
+        all_30.max_hinge_trajectories = 100;
+        const JointFitResult r = fit_joint(measured, poses, all_30);
         ASSERT_EQ(r.type, JointType::Revolute) << seed;
         EXPECT_LT(test::axis_angle_deg(r.axis, a), 1.0) << seed;
         EXPECT_LT(test::line_distance(r.origin, r.axis, p, a), 0.005) << seed;
         EXPECT_NEAR(r.values.back(), 60.0 * kDeg, 2.0 * kDeg) << seed;
-        // Off the hinge: the sliding features' later frames, and few others.
+        // Off the hinge: the sliding features, left out as a whole, and then few observations.
         EXPECT_TRUE(r.axis_refined);
-        EXPECT_GT(r.num_off_hinge, 10) << seed;
-        EXPECT_LT(r.num_off_hinge, r.num_observations / 4) << seed;
+        EXPECT_EQ(r.num_trajectories_off_hinge, 4) << seed;
+        EXPECT_EQ(r.num_hinge_trajectories, 26) << seed;
+        EXPECT_LT(r.num_off_hinge, r.num_observations / 10) << seed;
+        // Kept (max_hinge_trajectory_residual = 0), their later frames are what the Cauchy loss
+        // discounts, and the hinge still comes out within the bounds.
+        JointFitConfig keep_all = all_30;
+        keep_all.max_hinge_trajectory_residual = 0.0;
+        const JointFitResult k = fit_joint(measured, poses, keep_all);
+        ASSERT_EQ(k.type, JointType::Revolute) << seed;
+        EXPECT_EQ(k.num_trajectories_off_hinge, 0) << seed;
+        EXPECT_EQ(k.num_hinge_trajectories, 30) << seed;
+        EXPECT_GT(k.num_off_hinge, 10) << seed;
+        EXPECT_LT(test::axis_angle_deg(k.axis, a), 1.0) << seed;
+        EXPECT_LT(test::line_distance(k.origin, k.axis, p, a), 0.005) << seed;
         JointFitConfig unrefined;
         unrefined.refine = false;
         const JointFitResult u = fit_joint(measured, poses, unrefined);
@@ -678,6 +704,16 @@ TEST(JointFit, UnusableInputReportsWhy) {
     const JointFitResult f = fit_joint({Traj(5, Eigen::Vector3d(0, 0, 1))}, few);
     EXPECT_FALSE(f.ok);
     EXPECT_NE(f.message.find("max_hinge_observations"), std::string::npos) << f.message;
+    JointFitConfig pair;
+    pair.max_hinge_trajectories = 2;
+    const JointFitResult t = fit_joint({Traj(5, Eigen::Vector3d(0, 0, 1))}, pair);
+    EXPECT_FALSE(t.ok);
+    EXPECT_NE(t.message.find("max_hinge_trajectories"), std::string::npos) << t.message;
+    JointFitConfig negative;
+    negative.max_hinge_trajectory_residual = -0.01;
+    const JointFitResult n = fit_joint({Traj(5, Eigen::Vector3d(0, 0, 1))}, negative);
+    EXPECT_FALSE(n.ok);
+    EXPECT_NE(n.message.find("max_hinge_trajectory_residual"), std::string::npos) << n.message;
 }
 
 TEST(JointFit, Deterministic) {

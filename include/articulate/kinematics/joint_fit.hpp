@@ -51,6 +51,21 @@ struct JointFitConfig {
     /// came 2.5 -> 1.4 deg, the laptop lid's 10.1 -> 9.3 mm off; 600 gave the same axes as 450
     /// (BENCHMARK.md). The benchmark's 150-frame hinge costs 0.05 ms more than with 300.
     int max_hinge_observations = 450;
+    /// Trajectories in that refinement: up to this many of the child's, chosen as the fit's
+    /// (its cost stays bounded by max_hinge_observations). The default is the fit's own 24. 100
+    /// took the 45-frame suite's median axis error 0.42 -> 0.38 deg and 2.0 -> 1.6 mm and the
+    /// book's cover at full length (seed 4) 11.7 -> 3.1 mm, but cost 0.2-0.3 ms more in the
+    /// 300-feature benchmark, where the 3 ms target has 0.2-0.3 ms to spare (BENCHMARK.md,
+    /// "Trajectories off the hinge").
+    int max_hinge_trajectories = 24;
+    /// [m] After the refinement, the trajectories whose median distance from the refined hinge
+    /// exceeds this are left out and the hinge is refined again without them (unless they are
+    /// more than half): such a feature is no point fixed on the child for most of its frames (a
+    /// window that slid along the door's edge, or stopped on the frame while the door turned),
+    /// and the Cauchy loss does not discount a whole trajectory's worth of them. 1 cm, the
+    /// distance within which an observation counts as explained by its joint
+    /// (JointSupportConfig::threshold). 0: off.
+    double max_hinge_trajectory_residual = 0.01;
     double min_rotation_for_poses = 0.05;  ///< [rad] poses give the revolute axis beyond this
     /// [rad] With the child's relative poses, a child whose rotation from its first pose
     /// exceeds this in more than 1 - min_fitness of its frames is not tested as prismatic: a
@@ -112,6 +127,10 @@ struct JointFitResult {
     /// inlier threshold off the refined hinge (discounted by its robust loss).
     bool axis_refined = false;
     int num_off_hinge = 0;
+    /// Refined revolute: the trajectories the refinement used, and how many of them it left out
+    /// for lying off the hinge (JointFitConfig::max_hinge_trajectory_residual).
+    int num_hinge_trajectories = 0;
+    int num_trajectories_off_hinge = 0;
     /// Refined revolute with JointFitConfig::hinge_resamples > 0: the root mean square, over the
     /// resamples, of the angle between their axis and this one [rad], and of the distance from
     /// `origin` to their axis line [m] (the axis position where the child is). NaN otherwise.
