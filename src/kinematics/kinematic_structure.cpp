@@ -58,8 +58,6 @@ FrameBits observed_frames(const FeatureTracks& tracks, const std::vector<int>& f
 struct ChildInParent {
     std::vector<Traj> chosen;
     detail::TrajectoryChoice choice;
-    std::vector<int> counts;             ///< per child feature: frames usable
-    std::vector<Eigen::Vector3d> first;  ///< per child feature: first usable point
     detail::Data data;         ///< the fit's keyframes (pointing into `chosen`)
     RigidTrajectory relative;  ///< T_parent_child
 };
@@ -306,9 +304,9 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
             // the rest of a pair's fit); the tree was chosen on the fits without it.
             if (const auto in = revolute_inputs.find({best_u, best_v});
                 in != revolute_inputs.end() && r.type == JointType::Revolute) {
-                // The refinement takes more of the child's trajectories than the fit
-                // (JointFitConfig::max_hinge_trajectories), mapped into the parent's frame now
-                // that the joint is in the tree.
+                // When the refinement takes other trajectories than the fit
+                // (JointFitConfig::max_hinge_trajectories), they are mapped into the parent's
+                // frame now that the joint is in the tree.
                 const ChildInParent& fit_input = *in->second;
                 const JointFitConfig& jc = config.joint;
                 if (detail::hinge_takes_others(fit_input.chosen.size(), jc)) {
