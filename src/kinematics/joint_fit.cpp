@@ -509,10 +509,13 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
                              medians.end());
             limit = std::max(limit, kTypicalResidualFactor * medians[medians.size() / 2]);
         }
-        for (size_t i = 0; i < d.key.size(); ++i)
-            if (!(all.median_residual[i] > limit)) on_hinge.push_back(d.key[i]);
-        if (on_hinge.size() < d.key.size() && on_hinge.size() >= 3 &&
-            2 * on_hinge.size() >= d.key.size()) {
+        size_t kept = 0;
+        for (size_t i = 0; i < d.key.size(); ++i) kept += all.median_residual[i] > limit ? 0 : 1;
+        // The kept trajectories are copied only when some are left out.
+        if (kept < d.key.size() && kept >= 3 && 2 * kept >= d.key.size()) {
+            on_hinge.reserve(kept);
+            for (size_t i = 0; i < d.key.size(); ++i)
+                if (!(all.median_residual[i] > limit)) on_hinge.push_back(d.key[i]);
             again = detail::refine_revolute(on_hinge, angles, all.axis, config.noise_sigma,
                                             loss_scale, config.max_hinge_observations, false);
             if (again.ok) {
