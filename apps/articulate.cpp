@@ -52,6 +52,12 @@ void add_pipeline_tuning(CLI::App* cmd, PipelineTuning& tuning, const std::strin
                         "more than this [rad] and the larger one's poses explain less than 90 % "
                         "of its features: a wheel turns on the truck, a piece moves with it "
                         "(default 0.5)");
+    cmd->add_option("--refit-residual-factor", tuning.refit_residual_factor,
+                    prefix +
+                        "each body pose is refitted on the features within this many times the "
+                        "median residual (and two depth steps) rather than on all within 2 cm: a "
+                        "feature whose depth comes from the surface behind an edge does not tilt "
+                        "it (default 0: off, Katz 2013's fit; 3 measured best, BENCHMARK.md)");
 }
 
 /// --colour-topic / --depth-topic: a ROS bag's topics instead of the ones the reader chooses.

@@ -24,6 +24,8 @@ struct PipelineTuning {
     std::optional<int> klt_window;               ///< [px] Lucas-Kanade window
     std::optional<double> motion_boost;          ///< detection share of cells that changed (1: off)
     std::optional<double> max_piece_rotation;    ///< [rad] a piece's joint turns at most this
+    /// body poses' refit on the residuals within this many times their median (0: off)
+    std::optional<double> refit_residual_factor;
 };
 
 struct RunOptions {

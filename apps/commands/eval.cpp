@@ -144,6 +144,8 @@ int run_named_suite(const EvalOptions& o) {
     if (o.tuning.klt_window) json["klt_window"] = *o.tuning.klt_window;
     if (o.tuning.motion_boost) json["motion_boost"] = *o.tuning.motion_boost;
     if (o.tuning.max_piece_rotation) json["max_piece_rotation"] = *o.tuning.max_piece_rotation;
+    if (o.tuning.refit_residual_factor)
+        json["refit_residual_factor"] = *o.tuning.refit_residual_factor;
     write_outputs(o, markdown, json);
     std::cerr << "[eval] " << result.cases.size() << " cases, " << result.failures
               << " could not run, " << result.seconds << " s\n";

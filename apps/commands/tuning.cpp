@@ -10,6 +10,7 @@ void apply_tuning(const PipelineTuning& t, pipeline::Katz2013Config& c) {
     if (t.klt_window) c.klt.window_size = c.sift.klt.window_size = *t.klt_window;
     if (t.motion_boost) c.klt.motion_boost = c.sift.klt.motion_boost = *t.motion_boost;
     if (t.max_piece_rotation) c.max_piece_rotation = *t.max_piece_rotation;
+    if (t.refit_residual_factor) c.motion.fit.refit_residual_factor = *t.refit_residual_factor;
 }
 
 std::string describe_tuning(const PipelineTuning& t) {
@@ -21,6 +22,7 @@ std::string describe_tuning(const PipelineTuning& t) {
     if (t.klt_window) add("--klt-window", *t.klt_window);
     if (t.motion_boost) add("--motion-boost", *t.motion_boost);
     if (t.max_piece_rotation) add("--max-piece-rotation", *t.max_piece_rotation);
+    if (t.refit_residual_factor) add("--refit-residual-factor", *t.refit_residual_factor);
     return s.str();
 }
 

@@ -266,6 +266,9 @@ std::optional<RigidTrajectory> motion_of_features(const Data& d, const JointFitC
     if (ref < 0) return std::nullopt;
     motion::RigidFitConfig rc;  // the motion stage's defaults: thresholds set by Kinect noise
     rc.seed = config.seed;
+    // The trajectories are in the parent's frame, where a point's z is not its depth, and so not
+    // a measure of its depth step (RigidFitConfig::depth_step_at_1m): the plain refit.
+    rc.refit_residual_factor = 0.0;
     // Model points: first the features at the reference frame, then (second round) their mean
     // over all frames mapped back by the first round's poses, so that the reference frame's
     // noise is not shared by every pose.

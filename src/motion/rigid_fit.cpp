@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace articulate::motion {
@@ -72,9 +73,11 @@ Pose umeyama_fit(const Points& src, const Points& dst, const std::vector<int>& i
 
 /// Inliers of T, and their number; the squared residuals of the inliers are summed into sq.
 /// With to_beat >= 0 (a RANSAC hypothesis against the best so far), stops and returns -1 as soon
-/// as the count can no longer exceed to_beat; inliers and sq are then incomplete.
+/// as the count can no longer exceed to_beat; inliers and sq are then incomplete. With r2, every
+/// point's squared residual is stored there too (the measured-noise refit reads them).
 int count_inliers(const Points& src, const Points& dst, const Pose& T, double threshold,
-                  std::vector<bool>& inliers, double& sq, int to_beat = -1) {
+                  std::vector<bool>& inliers, double& sq, int to_beat = -1,
+                  double* r2_out = nullptr) {
     const double t2 = threshold * threshold;
     const Eigen::Matrix3d R = T.linear();
     const Eigen::Vector3d t = T.translation();
@@ -84,6 +87,7 @@ int count_inliers(const Points& src, const Points& dst, const Pose& T, double th
     for (int i = 0; i < total; ++i) {
         const size_t k = static_cast<size_t>(i);
         const double r2 = (R * src[k] + t - dst[k]).squaredNorm();
+        if (r2_out) r2_out[k] = r2;
         inliers[k] = r2 <= t2;
         if (inliers[k]) {
             ++n;
@@ -102,6 +106,15 @@ bool degenerate(const Points& p, const std::vector<int>& idx, double scale) {
     const Eigen::Vector3d v = p[static_cast<size_t>(idx[2])] - p[static_cast<size_t>(idx[0])];
     return u.cross(v).norm() < scale * scale;
 }
+
+/// Fewer inliers than this give too loose a median to cut at (RigidFitConfig::
+/// refit_residual_factor).
+constexpr int kMinPointsToTrim = 30;
+/// The cut keeps the residuals within this many of the sensor's depth steps at the point's
+/// depth (RigidFitConfig::depth_step_at_1m).
+constexpr double kDepthStepsKept = 2.0;
+/// Inliers the median residual is taken over, at most.
+constexpr int kMedianSample = 31;
 
 std::vector<int> indices_of(const std::vector<bool>& mask) {
     std::vector<int> idx;
@@ -131,6 +144,12 @@ bool RigidFitConfig::is_valid(std::string* why) const {
         return fail("success_probability must lie in (0, 1)");
     if (!(accept_plain_share >= 0.0 && accept_plain_share <= 1.0))
         return fail("accept_plain_share must lie in [0, 1]");
+    if (!(refit_residual_factor >= 0.0) || !std::isfinite(refit_residual_factor))
+        return fail("refit_residual_factor must be >= 0 (0: off)");
+    if (!(min_refit_threshold > 0.0) || !std::isfinite(min_refit_threshold))
+        return fail("min_refit_threshold must be positive [m]");
+    if (!(depth_step_at_1m >= 0.0) || !std::isfinite(depth_step_at_1m))
+        return fail("depth_step_at_1m must be >= 0 [m] (0: no quantisation)");
     return true;
 }
 
@@ -157,7 +176,14 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
     std::vector<bool> inliers(static_cast<size_t>(n)), best(static_cast<size_t>(n));
     Pose T_best = umeyama_fit(src, dst, all);
     double sq = 0.0, best_sq = 0.0;
-    int best_count = count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq);
+    // The squared residuals of every point under T_best, while r2_valid (the measured-noise
+    // refit below starts from them); r2_try holds a candidate's.
+    thread_local std::vector<double> r2_best, r2_try;
+    r2_best.resize(static_cast<size_t>(n));
+    r2_try.resize(static_cast<size_t>(n));
+    int best_count =
+        count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq, -1, r2_best.data());
+    bool r2_valid = true;
     // The points T_best was fitted to; a refit on the same points gives the same pose, so it can
     // be skipped. A RANSAC sample's pose is fitted to three points only: none are marked.
     std::vector<bool> fitted_to(static_cast<size_t>(n), true);
@@ -191,6 +217,7 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
                 best_sq = sq;
                 std::swap(best, inliers);
                 T_best = T;
+                r2_valid = false;
                 fitted_to.assign(static_cast<size_t>(n), false);
                 needed = samples_needed(count);
             }
@@ -209,15 +236,103 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
         const std::vector<int> idx = indices_of(best);
         if (static_cast<int>(idx.size()) < config.min_points) break;
         const Pose T = umeyama_fit(src, dst, idx);
-        const int count = count_inliers(src, dst, T, config.inlier_threshold, refined, sq);
+        const int count =
+            count_inliers(src, dst, T, config.inlier_threshold, refined, sq, -1, r2_try.data());
         if (count < best_count && round > 0) break;
         T_best = T;
+        std::swap(r2_best, r2_try);
+        r2_valid = true;
         fitted_to = best;
         std::swap(best, refined);
         best_count = count;
         best_sq = sq;
     }
+    // The inliers of a 2 cm threshold against the noise of the body's own residuals
+    // (RigidFitConfig::refit_residual_factor): twice refitted on the inliers within the factor
+    // times their median residual under the current pose. A Cauchy loss instead (iteratively
+    // reweighted Kabsch, the estimator of Ceres' CauchyLoss, at 2 or 3 times the median) was
+    // measured too: at 2 the door's angle RMSE rose from 0.2-1.1 to 2.3-3.1 deg in 4 of 9
+    // cases, at 3 two hinges were lost (BENCHMARK.md).
+    int fitted = static_cast<int>(std::count(fitted_to.begin(), fitted_to.end(), true));
+    if (config.refit_residual_factor > 0.0 && best_count >= kMinPointsToTrim) {
+        // Per point, the smallest threshold: two depth steps at its depth. Two readings of a
+        // point a step apart are noise, not an outlier, and so is the far tail of the depth
+        // noise, which a disparity error stretches (z = f b / d): cut, it pulls a body at 2 m
+        // towards the camera. From 1.9 m on, two steps pass the inlier threshold, nothing is
+        // cut, and the fit is Katz's, unchanged. All in squared distances.
+        const double cap2 = config.inlier_threshold * config.inlier_threshold;
+        const double min2 = config.min_refit_threshold * config.min_refit_threshold;
+        const double step = kDepthStepsKept * config.depth_step_at_1m;
+        const auto floor2 = [&](size_t k) {
+            const double z2 = dst[k].z() * dst[k].z();
+            return std::max(min2, step * step * z2 * z2);
+        };
+        // Scratch space per thread: this runs once per body and frame.
+        thread_local std::vector<double> sample;
+        std::vector<double>& e2 = r2_best;  // round 0: the residuals under T_best, if valid
+        thread_local std::vector<uint8_t> keep, inlier, previous;
+        keep.resize(static_cast<size_t>(n));
+        inlier.resize(static_cast<size_t>(n));
+        double* const e2p = e2.data();
+        uint8_t* const inp = inlier.data();
+        uint8_t* const kp = keep.data();
+        bool refitted = false;
+        for (int round = 0; round < 2; ++round) {
+            const Eigen::Matrix3d R = T_best.linear();
+            const Eigen::Vector3d t = T_best.translation();
+            if (round > 0 || !r2_valid)
+                for (size_t k = 0; k < static_cast<size_t>(n); ++k)
+                    e2p[k] = (R * src[k] + t - dst[k]).squaredNorm();
+            int num_in = 0;
+            bool above_floor = false;  // without one, nothing can be cut: no median needed
+            for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
+                const double r2 = e2p[k];
+                const bool in = r2 <= cap2;
+                inp[k] = in;
+                num_in += in;
+                above_floor |= in & (r2 > floor2(k));
+            }
+            if (num_in < kMinPointsToTrim || !above_floor) break;
+            // The median of at most kMedianSample inliers evenly spread over them: the scale of
+            // a threshold needs no more, and over all of them the selection took 0.6 ms of
+            // clustering + joints at n = 300, k = 150 (3.7 ms).
+            sample.clear();
+            const int stride = (num_in + kMedianSample - 1) / kMedianSample;
+            for (size_t k = 0, skip = 0; k < static_cast<size_t>(n); ++k) {
+                if (!inp[k]) continue;
+                if (skip == 0) {
+                    sample.push_back(e2p[k]);
+                    skip = static_cast<size_t>(stride);
+                }
+                --skip;
+            }
+            const auto middle = sample.begin() + static_cast<long>(sample.size() / 2);
+            std::nth_element(sample.begin(), middle, sample.end());
+            const double measured2 =
+                config.refit_residual_factor * config.refit_residual_factor * *middle;
+            int count = 0;
+            for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
+                const bool kept = e2p[k] <= std::min(cap2, std::max(measured2, floor2(k)));
+                kp[k] = kept;
+                count += kept;
+            }
+            // Nothing beyond the measured noise, or the points the pose was just fitted to:
+            // the pose stands.
+            if (count < kMinPointsToTrim || count == num_in || (refitted && keep == previous))
+                break;
+            std::vector<int> idx;
+            for (size_t k = 0; k < keep.size(); ++k)
+                if (keep[k]) idx.push_back(static_cast<int>(k));
+            T_best = umeyama_fit(src, dst, idx);
+            previous = keep;
+            fitted = count;
+            refitted = true;
+        }
+        if (refitted)
+            best_count = count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq);
+    }
     result.num_inliers = best_count;
+    result.num_fitted = fitted;
     if (result.num_inliers < config.min_points) {
         result.message = "no rigid motion agrees with enough points";
         return result;

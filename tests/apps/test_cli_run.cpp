@@ -270,6 +270,22 @@ nlohmann::json eval_default_run(Scene& scene) {
 /// The scene's true revolute joint (the last one, or the one whose child is true_child) scored
 /// by `articulate eval` on its default run: estimated revolute, axis angle under max_angle_deg
 /// and axis position under max_position_m.
+/// `run` on the scene with these options into DIR/name; the scored joint to the true body
+/// true_child (null if none).
+nlohmann::json run_joint(Scene& scene, const std::string& name,
+                         const std::vector<std::string>& options, int true_child) {
+    const fs::path out = scene.dir / name;
+    std::vector<std::string> args{"run",        scene.seq.string(), "--out",
+                                  out.string(), "--overlay-every",  "0"};
+    args.insert(args.end(), options.begin(), options.end());
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = eval_run(out, scene.seq);
+    for (const auto& joint : j["joints"])
+        if (joint["child"] == true_child) return joint;
+    return nlohmann::json();
+}
+
 void expect_hinge_within(Scene& scene, const char* label, double max_angle_deg,
                          double max_position_m, int true_child = -1) {
     const nlohmann::json j = eval_default_run(scene);
@@ -311,17 +327,8 @@ TEST(CliRun, MicrowaveDoorFeaturesOffTheHingeLeftOutHingeWithinTarget) {
     Scene& microwave = simulated("microwave", 5);
     expect_hinge_within(microwave, "microwave door (seed 5)", 2.0, 0.01, 1);
     const auto door_hinge = [&](const std::string& name, std::vector<std::string> options) {
-        const fs::path out = microwave.dir / name;
-        std::vector<std::string> args{
-            "run", microwave.seq.string(), "--out", out.string(), "--overlay-every",
-            "0",   "--motion-boost",       "1"};
-        args.insert(args.end(), options.begin(), options.end());
-        const auto r = run_cli(args);
-        EXPECT_EQ(r.exit_code, 0) << r.err;
-        const nlohmann::json j = eval_run(out, microwave.seq);
-        for (const auto& joint : j["joints"])
-            if (joint["child"] == 1) return joint;
-        return nlohmann::json();
+        options.insert(options.begin(), {"--motion-boost", "1"});
+        return run_joint(microwave, name, options, 1);
     };
     const nlohmann::json checked = door_hinge("no_boost", {});
     ASSERT_EQ(checked["estimated_type"], "revolute") << checked.dump();
@@ -577,6 +584,22 @@ TEST(CliRun, ACheckPassThatChangesOneJointStillCleansTheOthers) {
 // cover.
 TEST(CliRun, BookCoverHingesOnTheSlidBook) {
     expect_hinge_within(simulated("book", 5), "book cover (seed 5)", 2.0, 0.01, 2);
+}
+
+// The book at seed 3: a few of the book's features take their depth from the table through the
+// spine's gap or past the panels' edges, 5-11 mm off yet within the pose fit's 2 cm; its poses
+// tilt and its cover's hinge is 10.1 mm off (0.46 deg; the oracle that this test can fail).
+// Refitted on the features within 3 times the median residual (--refit-residual-factor 3) the
+// hinge meets the target (measured 0.83 deg, 2.8 mm).
+TEST(CliRun, BookCoverWithinTargetWhenThePosesAreRefittedOnTheMeasuredNoise) {
+    Scene& book = simulated("book", 3);
+    const nlohmann::json plain = run_joint(book, "plain", {}, 2);
+    ASSERT_EQ(plain["estimated_type"], "revolute") << plain.dump();
+    EXPECT_GT(plain["axis_position_error_m"].get<double>(), 0.01);
+    const nlohmann::json refit = run_joint(book, "refit", {"--refit-residual-factor", "3"}, 2);
+    ASSERT_EQ(refit["estimated_type"], "revolute") << refit.dump();
+    EXPECT_LT(refit["axis_angle_error_deg"].get<double>(), 2.0);
+    EXPECT_LT(refit["axis_position_error_m"].get<double>(), 0.01);
 }
 
 // The book at seed 1, tracked without the motion boost (--motion-boost 1): the cover is a small

@@ -123,6 +123,96 @@ TEST(RigidFit, NoisyPointsWithinBound) {
     EXPECT_NEAR(r.rms, 0.002 * std::sqrt(3.0), 0.001);
 }
 
+// A thin panel 0.9 m from the camera, measured to 1 mm in depth: the features along one edge
+// take their depth from the table through the gap beside it, 8 mm off, well within the 2 cm
+// inlier threshold. The plain refit on the inliers tilts the pose towards them; the refit on the
+// residuals within 3 times their median leaves them out (RigidFitConfig::refit_residual_factor).
+// Oracles: the plain fit on the points not made off, and the exact synthetic motion.
+TEST(RigidFit, RefitOnTheMeasuredNoiseLeavesOutInliersAFewMillimetresOff) {
+    std::mt19937 rng(21);
+    std::normal_distribution<double> depth_noise(0.0, 0.001), lateral_noise(0.0, 0.0003);
+    std::uniform_real_distribution<double> ux(-0.10, 0.10), uy(-0.14, 0.14);
+    const Pose T = se3_exp((Vector6d() << 0.02, -0.01, 0.005, 0.05, -0.002, 0.003).finished());
+    std::vector<Eigen::Vector3d> src, dst;
+    int off = 0;
+    for (int i = 0; i < 100; ++i) {
+        const Eigen::Vector3d p(ux(rng), uy(rng), 0.9);
+        Eigen::Vector3d q = T * p;
+        q += Eigen::Vector3d(lateral_noise(rng), lateral_noise(rng), depth_noise(rng));
+        if (p.x() > 0.08) {  // the edge by the gap
+            q.z() += 0.008;
+            ++off;
+        }
+        src.push_back(p);
+        dst.push_back(q);
+    }
+    ASSERT_GE(off, 6);
+    RigidFitConfig plain, cut;
+    plain.refit_residual_factor = 0.0;
+    cut.refit_residual_factor = 3.0;
+    const RigidFitResult before = fit_rigid(src, dst, plain);
+    const RigidFitResult after = fit_rigid(src, dst, cut);
+    ASSERT_TRUE(before.ok && after.ok);
+    EXPECT_EQ(before.num_inliers, 100);
+    EXPECT_EQ(before.num_fitted, 100);
+    EXPECT_EQ(after.num_inliers, 100);  // still within 2 cm of the pose
+    // Oracle: the plain fit on the points that are not off, which the cut should have found.
+    std::vector<Eigen::Vector3d> good_src, good_dst;
+    for (size_t i = 0; i < src.size(); ++i)
+        if (src[i].x() <= 0.08) {
+            good_src.push_back(src[i]);
+            good_dst.push_back(dst[i]);
+        }
+    const RigidFitResult oracle = fit_rigid(good_src, good_dst, plain);
+    ASSERT_TRUE(oracle.ok);
+    EXPECT_EQ(after.num_fitted, 100 - off);
+    EXPECT_LT(rotation_distance(after.T_dst_src, oracle.T_dst_src), 1e-9);
+    EXPECT_LT(translation_distance(after.T_dst_src, oracle.T_dst_src), 1e-9);
+    const double deg = 180.0 / 3.14159265358979;
+    EXPECT_GT(rotation_distance(before.T_dst_src, T) * deg, 1.0);  // tilted towards the edge
+    EXPECT_LT(rotation_distance(after.T_dst_src, T) * deg, 0.5);   // the noise of 89 points
+    // Without such points the cut leaves the plain fit as it was, or changes it by less than
+    // the noise does.
+    std::vector<Eigen::Vector3d> clean;
+    for (const auto& p : src)
+        clean.push_back(T * p +
+                        Eigen::Vector3d(lateral_noise(rng), lateral_noise(rng), depth_noise(rng)));
+    const RigidFitResult c = fit_rigid(src, clean, cut);
+    const RigidFitResult c_plain = fit_rigid(src, clean, plain);
+    ASSERT_TRUE(c.ok && c_plain.ok);
+    EXPECT_GE(c.num_fitted, 95);
+    EXPECT_LT(rotation_distance(c.T_dst_src, c_plain.T_dst_src) * deg, 0.05);
+    const Eigen::Vector3d centre(0, 0, 0.9);
+    EXPECT_LT((c.T_dst_src * centre - c_plain.T_dst_src * centre).norm(), 0.0003);
+}
+
+// Where 8 mm is within two of the sensor's depth steps (the panel at 2 m: 2.3 cm), or the fit
+// has fewer than 30 inliers to measure the noise on, nothing is cut: the pose is the plain
+// fit's, exactly.
+TEST(RigidFit, NoCutBeyondTwoDepthStepsOrOnFewPoints) {
+    std::mt19937 rng(22);
+    std::normal_distribution<double> depth_noise(0.0, 0.001);
+    std::uniform_real_distribution<double> ux(-0.10, 0.10), uy(-0.14, 0.14);
+    const Pose T = se3_exp((Vector6d() << 0.02, -0.01, 0.005, 0.05, -0.002, 0.003).finished());
+    RigidFitConfig plain, cut;
+    plain.refit_residual_factor = 0.0;
+    cut.refit_residual_factor = 3.0;
+    for (const auto& [depth, points] : {std::pair{2.0, 100}, std::pair{0.9, 25}}) {
+        std::vector<Eigen::Vector3d> src, dst;
+        for (int i = 0; i < points; ++i) {
+            const Eigen::Vector3d p(ux(rng), uy(rng), depth);
+            src.push_back(p);
+            dst.push_back(T * p +
+                          Eigen::Vector3d(0, 0, depth_noise(rng) + (p.x() > 0.06 ? 0.008 : 0)));
+        }
+        const RigidFitResult with_cut = fit_rigid(src, dst, cut);
+        const RigidFitResult uncut = fit_rigid(src, dst, plain);
+        ASSERT_TRUE(with_cut.ok && uncut.ok);
+        EXPECT_TRUE(with_cut.T_dst_src.isApprox(uncut.T_dst_src, 0.0)) << depth << " m, " << points;
+        EXPECT_EQ(with_cut.num_fitted, points) << depth << " m, " << points;
+    }
+}
+
 TEST(RigidFit, Deterministic) {
     std::mt19937 rng(11);
     const Pose T = random_pose(rng);
@@ -149,6 +239,14 @@ TEST(RigidFit, BadInputReportsWhy) {
     EXPECT_FALSE(bad.is_valid(&why));
     EXPECT_FALSE(why.empty());
     EXPECT_FALSE(fit_rigid(three, three, bad).ok);
+    RigidFitConfig negative_factor;
+    negative_factor.refit_residual_factor = -1.0;
+    EXPECT_FALSE(negative_factor.is_valid(&why));
+    EXPECT_NE(why.find("refit_residual_factor"), std::string::npos);
+    RigidFitConfig zero_threshold;
+    zero_threshold.min_refit_threshold = 0.0;
+    EXPECT_FALSE(zero_threshold.is_valid(&why));
+    EXPECT_NE(why.find("min_refit_threshold"), std::string::npos);
 }
 
 }  // namespace

@@ -22,6 +22,25 @@ struct RigidFitConfig {
     /// Skip sampling when the plain least-squares fit already explains this share of the points:
     /// with at most 1 - share gross outliers, refitting on the inliers removes them.
     double accept_plain_share = 0.8;
+    /// The final fit keeps the inliers within this many times the median inlier residual (at
+    /// least min_refit_threshold and two depth steps, at most inlier_threshold): the noise
+    /// measured, not the worst case. inlier_threshold is set by the depth steps of a body at
+    /// 2 m; at 1 m the residuals are 1-2 mm, and a feature whose depth comes from the table
+    /// through the gap by a thin panel, or from a cover starting to lift, is 5-10 mm off, an
+    /// inlier, and tilted a sliding book's poses by 0.8-1.2 deg (BENCHMARK.md, "Measured noise
+    /// in the rigid fit"). 3: for residuals dominated by depth noise (half-normal) this is
+    /// 2 sigma, for isotropic noise 4.6 sigma. Fits of fewer than 30 inliers are not cut (too
+    /// loose a median: a 20-feature drawer's poses got noisier and it was typed revolute).
+    /// 0 (the default) = the plain refit on every inlier (Katz 2013): at 3 the simulated
+    /// hinges at full length gain (26 of 27 within 2 deg / 1 cm against 25), the 45-frame suite
+    /// is even, and clustering + joints at n = 300, k = 150 costs 0.3-0.4 ms more, past the 3 ms
+    /// budget.
+    double refit_residual_factor = 0.0;
+    double min_refit_threshold = 0.003;  ///< [m]
+    /// [m] the sensor's depth step at 1 m; at depth z it is z^2 times this. Kinect v1: 1/8 px
+    /// of disparity at f = 575 px and a 7.5 cm baseline, 2.9 mm (1.2 cm at 2 m). The cut above
+    /// reads a dst point's z as its depth: dst points in the camera frame; 0 for others.
+    double depth_step_at_1m = 0.0029;
     uint64_t seed = 1;                  ///< seeds the std::mt19937 that draws the minimal samples
     int min_points = 3;                 ///< a rigid transform needs three non-collinear points
     double success_probability = 0.99;  ///< adaptive RANSAC stopping criterion, in (0, 1)
@@ -32,7 +51,10 @@ struct RigidFitConfig {
 struct RigidFitResult {
     bool ok = false;
     Pose T_dst_src = Pose::Identity();  ///< maps src points onto dst points
-    int num_inliers = 0;
+    int num_inliers = 0;                ///< within inlier_threshold of the final pose
+    /// The points the final pose was fitted to: the inliers, less those beyond the measured-noise
+    /// threshold (RigidFitConfig::refit_residual_factor).
+    int num_fitted = 0;
     double rms = 0.0;  ///< [m] over the inliers
     std::vector<bool> inliers;
     int iterations = 0;  ///< RANSAC samples drawn (0 when all points agreed with the plain fit)
@@ -47,7 +69,8 @@ Eigen::Matrix3d best_rotation(const Eigen::Matrix3d& sigma);
 
 /// Fits dst ~= T_dst_src * src. Starts with the plain least-squares fit over all points and only
 /// samples when it explains less than accept_plain_share; the final pose is refit on the inliers
-/// (skipped when they are the points the pose was fitted to: the refit would return it unchanged).
+/// (skipped when they are the points the pose was fitted to: the refit would return it unchanged),
+/// then on those within the measured-noise threshold (RigidFitConfig::refit_residual_factor).
 RigidFitResult fit_rigid(const std::vector<Eigen::Vector3d>& src,
                          const std::vector<Eigen::Vector3d>& dst, const RigidFitConfig& config);
 
