@@ -26,15 +26,14 @@ struct RigidFitConfig {
     /// least min_refit_threshold and two depth steps, at most inlier_threshold): the noise
     /// measured, not the worst case. inlier_threshold is set by the depth steps of a body at
     /// 2 m; at 1 m the residuals are 1-2 mm, and a feature whose depth comes from the table
-    /// through the gap by a thin panel, or from a cover starting to lift, is 5-10 mm off, an
-    /// inlier, and tilted a sliding book's poses by 0.8-1.2 deg (BENCHMARK.md, "Measured noise
-    /// in the rigid fit"). 3: for residuals dominated by depth noise (half-normal) this is
-    /// 2 sigma, for isotropic noise 4.6 sigma. Fits of fewer than 30 inliers are not cut (too
-    /// loose a median: a 20-feature drawer's poses got noisier and it was typed revolute).
-    /// 0 (the default) = the plain refit on every inlier (Katz 2013): at 3 the simulated
-    /// hinges at full length gain (26 of 27 within 2 deg / 1 cm against 25), the 45-frame suite
-    /// is even, and clustering + joints at n = 300, k = 150 costs 0.3-0.4 ms more, past the 3 ms
-    /// budget.
+    /// through the gap by a thin panel is 5-10 mm off, an inlier, and tilted a sliding book's
+    /// poses by 0.8-1.2 deg (BENCHMARK.md, "Measured noise in the rigid fit"). 3: for residuals
+    /// dominated by depth noise (half-normal) this is 2 sigma, for isotropic noise 4.6 sigma.
+    /// Fits of fewer than 30 inliers are not cut (too loose a median: a 20-feature drawer's
+    /// poses got noisier and it was typed revolute). 0 (the default) = the plain refit on every
+    /// inlier (Katz 2013): at 3 the simulated hinges at full length gain (26 of 26 claimed
+    /// within 2 deg / 1 cm against 25), the 45-frame suite is even, and clustering + joints at
+    /// n = 300, k = 150 costs 0.3-0.4 ms more, past the 3 ms budget.
     double refit_residual_factor = 0.0;
     double min_refit_threshold = 0.003;  ///< [m]
     /// [m] the sensor's depth step at 1 m; at depth z it is z^2 times this. Kinect v1: 1/8 px
