@@ -73,11 +73,9 @@ Pose umeyama_fit(const Points& src, const Points& dst, const std::vector<int>& i
 
 /// Inliers of T, and their number; the squared residuals of the inliers are summed into sq.
 /// With to_beat >= 0 (a RANSAC hypothesis against the best so far), stops and returns -1 as soon
-/// as the count can no longer exceed to_beat; inliers and sq are then incomplete. With r2, every
-/// point's squared residual is stored there too (the measured-noise refit reads them).
+/// as the count can no longer exceed to_beat; inliers and sq are then incomplete.
 int count_inliers(const Points& src, const Points& dst, const Pose& T, double threshold,
-                  std::vector<bool>& inliers, double& sq, int to_beat = -1,
-                  double* r2_out = nullptr) {
+                  std::vector<bool>& inliers, double& sq, int to_beat = -1) {
     const double t2 = threshold * threshold;
     const Eigen::Matrix3d R = T.linear();
     const Eigen::Vector3d t = T.translation();
@@ -87,7 +85,6 @@ int count_inliers(const Points& src, const Points& dst, const Pose& T, double th
     for (int i = 0; i < total; ++i) {
         const size_t k = static_cast<size_t>(i);
         const double r2 = (R * src[k] + t - dst[k]).squaredNorm();
-        if (r2_out) r2_out[k] = r2;
         inliers[k] = r2 <= t2;
         if (inliers[k]) {
             ++n;
@@ -116,7 +113,8 @@ constexpr double kDepthStepsKept = 2.0;
 /// Inliers the median residual is taken over, at most.
 constexpr int kMedianSample = 31;
 
-std::vector<int> indices_of(const std::vector<bool>& mask) {
+template <typename Mask>
+std::vector<int> indices_of(const Mask& mask) {
     std::vector<int> idx;
     for (size_t i = 0; i < mask.size(); ++i)
         if (mask[i]) idx.push_back(static_cast<int>(i));
@@ -176,14 +174,7 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
     std::vector<bool> inliers(static_cast<size_t>(n)), best(static_cast<size_t>(n));
     Pose T_best = umeyama_fit(src, dst, all);
     double sq = 0.0, best_sq = 0.0;
-    // The squared residuals of every point under T_best, while r2_valid (the measured-noise
-    // refit below starts from them); r2_try holds a candidate's.
-    thread_local std::vector<double> r2_best, r2_try;
-    r2_best.resize(static_cast<size_t>(n));
-    r2_try.resize(static_cast<size_t>(n));
-    int best_count =
-        count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq, -1, r2_best.data());
-    bool r2_valid = true;
+    int best_count = count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq);
     // The points T_best was fitted to; a refit on the same points gives the same pose, so it can
     // be skipped. A RANSAC sample's pose is fitted to three points only: none are marked.
     std::vector<bool> fitted_to(static_cast<size_t>(n), true);
@@ -217,7 +208,6 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
                 best_sq = sq;
                 std::swap(best, inliers);
                 T_best = T;
-                r2_valid = false;
                 fitted_to.assign(static_cast<size_t>(n), false);
                 needed = samples_needed(count);
             }
@@ -236,12 +226,9 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
         const std::vector<int> idx = indices_of(best);
         if (static_cast<int>(idx.size()) < config.min_points) break;
         const Pose T = umeyama_fit(src, dst, idx);
-        const int count =
-            count_inliers(src, dst, T, config.inlier_threshold, refined, sq, -1, r2_try.data());
+        const int count = count_inliers(src, dst, T, config.inlier_threshold, refined, sq);
         if (count < best_count && round > 0) break;
         T_best = T;
-        std::swap(r2_best, r2_try);
-        r2_valid = true;
         fitted_to = best;
         std::swap(best, refined);
         best_count = count;
@@ -268,9 +255,9 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
             return std::max(min2, step * step * z2 * z2);
         };
         // Scratch space per thread: this runs once per body and frame.
-        thread_local std::vector<double> sample;
-        std::vector<double>& e2 = r2_best;  // round 0: the residuals under T_best, if valid
+        thread_local std::vector<double> e2, sample;
         thread_local std::vector<uint8_t> keep, inlier, previous;
+        e2.resize(static_cast<size_t>(n));
         keep.resize(static_cast<size_t>(n));
         inlier.resize(static_cast<size_t>(n));
         double* const e2p = e2.data();
@@ -280,9 +267,8 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
         for (int round = 0; round < 2; ++round) {
             const Eigen::Matrix3d R = T_best.linear();
             const Eigen::Vector3d t = T_best.translation();
-            if (round > 0 || !r2_valid)
-                for (size_t k = 0; k < static_cast<size_t>(n); ++k)
-                    e2p[k] = (R * src[k] + t - dst[k]).squaredNorm();
+            for (size_t k = 0; k < static_cast<size_t>(n); ++k)
+                e2p[k] = (R * src[k] + t - dst[k]).squaredNorm();
             int num_in = 0;
             bool above_floor = false;  // without one, nothing can be cut: no median needed
             for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
@@ -320,10 +306,7 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
             // the pose stands.
             if (count < kMinPointsToTrim || count == num_in || (refitted && keep == previous))
                 break;
-            std::vector<int> idx;
-            for (size_t k = 0; k < keep.size(); ++k)
-                if (keep[k]) idx.push_back(static_cast<int>(k));
-            T_best = umeyama_fit(src, dst, idx);
+            T_best = umeyama_fit(src, dst, indices_of(keep));
             previous = keep;
             fitted = count;
             refitted = true;
