@@ -57,7 +57,7 @@ void add_pipeline_tuning(CLI::App* cmd, PipelineTuning& tuning, const std::strin
                         "each body pose is refitted on the features within this many times the "
                         "median residual (and two depth steps) rather than on all within 2 cm: a "
                         "feature whose depth comes from the surface behind an edge does not tilt "
-                        "it (default 0: off, Katz 2013's fit; 3 measured best, BENCHMARK.md)");
+                        "it (default 3, measured best, BENCHMARK.md; 0: Katz 2013's fit on all)");
 }
 
 /// --colour-topic / --depth-topic: a ROS bag's topics instead of the ones the reader chooses.

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -71,11 +72,12 @@ Pose umeyama_fit(const Points& src, const Points& dst, const std::vector<int>& i
     return T;
 }
 
-/// Inliers of T, and their number; the squared residuals of the inliers are summed into sq.
-/// With to_beat >= 0 (a RANSAC hypothesis against the best so far), stops and returns -1 as soon
-/// as the count can no longer exceed to_beat; inliers and sq are then incomplete.
+/// Inliers of T, and their number; the squared residuals of the inliers are summed into sq, and
+/// with e2 every point's squared residual is stored there. With to_beat >= 0 (a RANSAC
+/// hypothesis against the best so far), stops and returns -1 as soon as the count can no longer
+/// exceed to_beat; inliers, sq and e2 are then incomplete.
 int count_inliers(const Points& src, const Points& dst, const Pose& T, double threshold,
-                  std::vector<bool>& inliers, double& sq, int to_beat = -1) {
+                  std::vector<bool>& inliers, double& sq, int to_beat = -1, double* e2 = nullptr) {
     const double t2 = threshold * threshold;
     const Eigen::Matrix3d R = T.linear();
     const Eigen::Vector3d t = T.translation();
@@ -85,6 +87,7 @@ int count_inliers(const Points& src, const Points& dst, const Pose& T, double th
     for (int i = 0; i < total; ++i) {
         const size_t k = static_cast<size_t>(i);
         const double r2 = (R * src[k] + t - dst[k]).squaredNorm();
+        if (e2) e2[k] = r2;
         inliers[k] = r2 <= t2;
         if (inliers[k]) {
             ++n;
@@ -112,6 +115,8 @@ constexpr int kMinPointsToTrim = 30;
 constexpr double kDepthStepsKept = 2.0;
 /// Inliers the median residual is taken over, at most.
 constexpr int kMedianSample = 31;
+/// Refits on the points kept, at most (the second on the residuals of the first's pose).
+constexpr int kRefitRounds = 2;
 
 template <typename Mask>
 std::vector<int> indices_of(const Mask& mask) {
@@ -172,12 +177,25 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
     // Well-tracked bodies are the common case: if the plain fit explains nearly every point,
     // the refit on its inliers below suffices.
     std::vector<bool> inliers(static_cast<size_t>(n)), best(static_cast<size_t>(n));
+    // With the measured-noise cut on (below), every point's squared residual under T_best, and
+    // under the hypothesis being counted: the cut starts from T_best's without a pass of its own
+    // over the points, which cost half of its time. Per thread: this runs once per body and
+    // frame. Off, nothing is stored.
+    const bool cut = config.refit_residual_factor > 0.0;
+    thread_local std::vector<double> e2_best, e2_other;
+    if (cut) {
+        e2_best.resize(static_cast<size_t>(n));
+        e2_other.resize(static_cast<size_t>(n));
+    }
+    const auto other_e2 = [&] { return cut ? e2_other.data() : nullptr; };
     Pose T_best = umeyama_fit(src, dst, all);
     double sq = 0.0, best_sq = 0.0;
-    int best_count = count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq);
+    int best_count = count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq, -1,
+                                   cut ? e2_best.data() : nullptr);
     // The points T_best was fitted to; a refit on the same points gives the same pose, so it can
     // be skipped. A RANSAC sample's pose is fitted to three points only: none are marked.
     std::vector<bool> fitted_to(static_cast<size_t>(n), true);
+    int fitted = n;  // their number (counting a vector<bool> is slow)
 
     if (best_count < n && best_count < config.accept_plain_share * n) {
         std::mt19937 rng(static_cast<std::mt19937::result_type>(config.seed));
@@ -201,14 +219,16 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
                 continue;
             if (degenerate(src, sample, config.inlier_threshold)) continue;
             const Pose T = umeyama_fit(src, dst, sample);
-            const int count =
-                count_inliers(src, dst, T, config.inlier_threshold, inliers, sq, best_count);
+            const int count = count_inliers(src, dst, T, config.inlier_threshold, inliers, sq,
+                                            best_count, other_e2());
             if (count > best_count) {
                 best_count = count;
                 best_sq = sq;
                 std::swap(best, inliers);
+                std::swap(e2_best, e2_other);
                 T_best = T;
                 fitted_to.assign(static_cast<size_t>(n), false);
+                fitted = 0;
                 needed = samples_needed(count);
             }
         }
@@ -222,15 +242,18 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
     // same pose and inliers: stop (the common case of a body without outliers).
     std::vector<bool> refined(static_cast<size_t>(n));
     for (int round = 0; round < 2; ++round) {
-        if (best == fitted_to) break;
+        if (fitted == best_count && best == fitted_to) break;  // the counts first: cheap
         const std::vector<int> idx = indices_of(best);
         if (static_cast<int>(idx.size()) < config.min_points) break;
         const Pose T = umeyama_fit(src, dst, idx);
-        const int count = count_inliers(src, dst, T, config.inlier_threshold, refined, sq);
+        const int count =
+            count_inliers(src, dst, T, config.inlier_threshold, refined, sq, -1, other_e2());
         if (count < best_count && round > 0) break;
         T_best = T;
         fitted_to = best;
+        fitted = best_count;
         std::swap(best, refined);
+        std::swap(e2_best, e2_other);
         best_count = count;
         best_sq = sq;
     }
@@ -240,8 +263,7 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
     // reweighted Kabsch, the estimator of Ceres' CauchyLoss, at 2 or 3 times the median) was
     // measured too: at 2 the door's angle RMSE rose from 0.2-1.1 to 2.3-3.1 deg in 4 of 9
     // cases, at 3 two hinges were lost (BENCHMARK.md).
-    int fitted = static_cast<int>(std::count(fitted_to.begin(), fitted_to.end(), true));
-    if (config.refit_residual_factor > 0.0 && best_count >= kMinPointsToTrim) {
+    if (cut && best_count >= kMinPointsToTrim) {
         // Per point, the smallest threshold: two depth steps at its depth. Two readings of a
         // point a step apart are noise, not an outlier, and so is the far tail of the depth
         // noise, which a disparity error stretches (z = f b / d): cut, it pulls a body at 2 m
@@ -249,69 +271,95 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
         // cut, and the fit is Katz's, unchanged. All in squared distances.
         const double cap2 = config.inlier_threshold * config.inlier_threshold;
         const double min2 = config.min_refit_threshold * config.min_refit_threshold;
-        const double step = kDepthStepsKept * config.depth_step_at_1m;
+        const double step2 =
+            kDepthStepsKept * kDepthStepsKept * config.depth_step_at_1m * config.depth_step_at_1m;
         const auto floor2 = [&](size_t k) {
             const double z2 = dst[k].z() * dst[k].z();
-            return std::max(min2, step * step * z2 * z2);
+            return std::max(min2, step2 * z2 * z2);
         };
-        // Scratch space per thread: this runs once per body and frame.
-        thread_local std::vector<double> e2, sample;
-        thread_local std::vector<uint8_t> keep, inlier, previous;
-        e2.resize(static_cast<size_t>(n));
+        // Scratch space per thread, as e2_best.
+        thread_local std::vector<uint8_t> keep, previous;
         keep.resize(static_cast<size_t>(n));
-        inlier.resize(static_cast<size_t>(n));
-        double* const e2p = e2.data();
-        uint8_t* const inp = inlier.data();
+        double* const e2p = e2_best.data();
         uint8_t* const kp = keep.data();
-        bool refitted = false;
-        for (int round = 0; round < 2; ++round) {
-            const Eigen::Matrix3d R = T_best.linear();
-            const Eigen::Vector3d t = T_best.translation();
-            for (size_t k = 0; k < static_cast<size_t>(n); ++k)
-                e2p[k] = (R * src[k] + t - dst[k]).squaredNorm();
-            int num_in = 0;
-            bool above_floor = false;  // without one, nothing can be cut: no median needed
-            for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
-                const double r2 = e2p[k];
-                const bool in = r2 <= cap2;
-                inp[k] = in;
-                num_in += in;
-                above_floor |= in & (r2 > floor2(k));
+        bool refitted = false;  // T_best was refitted on the points kept
+        bool counted = true;    // best, best_count and best_sq are T_best's inliers
+        for (int round = 0; round < kRefitRounds; ++round) {
+            // The largest inlier residual above its floor: only such a point can be cut, and
+            // none is when it is within the measured noise (0: none above the floor, no median
+            // needed).
+            double max_cuttable2 = 0.0;
+            int num_in = best_count;
+            if (round == 0) {  // T_best's residuals are in e2_best: no pass over the points
+                for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
+                    const double r2 = e2p[k];
+                    const bool cuttable = r2 <= cap2 && r2 > floor2(k);
+                    max_cuttable2 = std::max(max_cuttable2, cuttable ? r2 : 0.0);
+                }
+            } else {
+                // After a refit: the residuals under the new pose, and its inliers as
+                // count_inliers counts them (no second pass for those).
+                const Eigen::Matrix3d R = T_best.linear();
+                const Eigen::Vector3d t = T_best.translation();
+                num_in = 0;
+                double in_sq = 0.0;
+                for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
+                    const double r2 = (R * src[k] + t - dst[k]).squaredNorm();
+                    e2p[k] = r2;
+                    const bool in = r2 <= cap2;
+                    num_in += in;
+                    in_sq += in ? r2 : 0.0;
+                    const bool cuttable = in && r2 > floor2(k);
+                    max_cuttable2 = std::max(max_cuttable2, cuttable ? r2 : 0.0);
+                }
+                for (size_t k = 0; k < static_cast<size_t>(n); ++k) best[k] = e2p[k] <= cap2;
+                best_count = num_in;
+                best_sq = in_sq;
+                counted = true;
             }
-            if (num_in < kMinPointsToTrim || !above_floor) break;
+            if (num_in < kMinPointsToTrim || max_cuttable2 == 0.0) break;
             // The median of at most kMedianSample inliers evenly spread over them: the scale of
             // a threshold needs no more, and over all of them the selection took 0.6 ms of
-            // clustering + joints at n = 300, k = 150 (3.7 ms).
-            sample.clear();
+            // clustering + joints at n = 300, k = 150 (3.7 ms). Whether anything is cut needs
+            // no selection either: nothing is when F^2 times the median is at least the largest
+            // cuttable residual, that is when at most half of the sample (the median's index)
+            // lies under it once scaled. Exactly the test on the median (scaling keeps the
+            // order), and most fits stop at it.
+            const double f2 = config.refit_residual_factor * config.refit_residual_factor;
+            std::array<double, kMedianSample> sample;
+            size_t m = 0;
+            int under = 0;
             const int stride = (num_in + kMedianSample - 1) / kMedianSample;
             for (size_t k = 0, skip = 0; k < static_cast<size_t>(n); ++k) {
-                if (!inp[k]) continue;
+                if (!(e2p[k] <= cap2)) continue;
                 if (skip == 0) {
-                    sample.push_back(e2p[k]);
+                    sample[m++] = e2p[k];
+                    under += f2 * e2p[k] < max_cuttable2;
                     skip = static_cast<size_t>(stride);
                 }
                 --skip;
             }
-            const auto middle = sample.begin() + static_cast<long>(sample.size() / 2);
-            std::nth_element(sample.begin(), middle, sample.end());
-            const double measured2 =
-                config.refit_residual_factor * config.refit_residual_factor * *middle;
+            if (under <= static_cast<int>(m / 2)) break;  // nothing beyond the measured noise
+            const auto middle = sample.begin() + static_cast<long>(m / 2);
+            std::nth_element(sample.begin(), middle, sample.begin() + static_cast<long>(m));
+            const double measured2 = f2 * *middle;
             int count = 0;
             for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
                 const bool kept = e2p[k] <= std::min(cap2, std::max(measured2, floor2(k)));
                 kp[k] = kept;
                 count += kept;
             }
-            // Nothing beyond the measured noise, or the points the pose was just fitted to:
-            // the pose stands.
+            // Too few left to fit, none cut after all (the test above says so already), or the
+            // points the pose was just fitted to: the pose stands.
             if (count < kMinPointsToTrim || count == num_in || (refitted && keep == previous))
                 break;
             T_best = umeyama_fit(src, dst, indices_of(keep));
             previous = keep;
             fitted = count;
             refitted = true;
+            counted = false;
         }
-        if (refitted)
+        if (!counted)
             best_count = count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq);
     }
     result.num_inliers = best_count;

@@ -306,8 +306,9 @@ void expect_hinge_within(Scene& scene, const char* label, double max_angle_deg,
 
 // The box's lid rises into view a few features at a time behind the arm (seed 3: three of
 // them by frame 30, 25 by frame 45). The lid's poses start where six are seen and the frames
-// before are fitted backwards; its hinge then meets the target (2 deg, 1 cm; measured 0.71
-// deg, 3.3 mm; 0.45 deg, 1.3 mm without the motion boost). Before, the chain started on the first
+// before are fitted backwards; its hinge then meets the target (2 deg, 1 cm; measured 0.27
+// deg, 1.3 mm; 0.71 deg, 3.3 mm with the body poses' plain refit, --refit-residual-factor 0;
+// 0.45 deg, 1.3 mm with that and without the motion boost). Before, the chain started on the first
 // three points had a pose in 1 of 60 frames and the circles gave 2.1 deg, 14 mm.
 TEST(CliRun, OccludedBoxLidSeenLateHingeWithinTarget) {
     expect_hinge_within(simulated("box_occluded", 3), "box lid (seed 3)", 2.0, 0.01);
@@ -320,8 +321,8 @@ TEST(CliRun, OccludedBoxLidSeenLateHingeWithinTarget) {
 // them out in two passes (five, then two), and the hinge meets the target (measured 1.14 deg,
 // 1.1 mm). The check off gives the tilt back, the oracle that this test can fail, and so does
 // the check with no pass (--max-joint-check-passes 0). With the boost (the default) the door
-// carries more tracks of its own and its hinge is within the target (measured 0.27 deg,
-// 0.6 mm) with or without the check.
+// carries more tracks of its own and its hinge is within the target (measured 0.26 deg,
+// 0.5 mm; 0.27 deg, 0.6 mm with the body poses' plain refit) with or without the check.
 TEST(CliRun, MicrowaveDoorFeaturesOffTheHingeLeftOutHingeWithinTarget) {
     ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Microwave/7119/mobility.urdf");
     Scene& microwave = simulated("microwave", 5);
@@ -345,7 +346,8 @@ TEST(CliRun, MicrowaveDoorFeaturesOffTheHingeLeftOutHingeWithinTarget) {
 
 // The PartNet microwave's turntable at seed 5: a small body (11 of the scene's 950-odd usable
 // features), found since the smallest cluster is 1 % of the features instead of 2 %, and
-// hinged on the static body within the target (measured 0.38 deg, 5.2 mm). With
+// hinged on the static body within the target (measured 0.39 deg, 5.0 mm; 0.38 deg, 5.2 mm
+// with the body poses' plain refit). With
 // --min-cluster-fraction 0.02 (the limit before) its cluster is dropped and the joint missing:
 // the oracle that this test can fail.
 TEST(CliRun, MicrowaveTurntableIsABodyOfItsOwn) {
@@ -363,8 +365,9 @@ TEST(CliRun, MicrowaveTurntableIsABodyOfItsOwn) {
 }
 
 // The laptop: a dark, weakly textured lid of 16-20 features, most of them detected only once
-// it rises. Within the target since the 9 px Lucas-Kanade window (measured 1.50 deg, 0.2 mm;
-// 1.30 deg, 2.6 mm without the motion boost; with 21 px 4.0 deg and 11.8 mm at this seed).
+// it rises. Within the target since the 9 px Lucas-Kanade window (measured 1.37 deg, 0.5 mm;
+// with the body poses' plain refit 1.49 deg, 0.7 mm, and 1.30 deg, 2.6 mm without the motion
+// boost; with 21 px 4.0 deg and 11.8 mm at this seed).
 TEST(CliRun, LaptopLidIsRevoluteNearItsHinge) {
     expect_hinge_within(simulated("laptop"), "laptop lid", 2.0, 0.01);
 }
@@ -545,7 +548,9 @@ TEST(CliRun, APieceTheLargerBodyExplainsWhollyIsMergedWhateverItsJoint) {
     }
 }
 
-// The PartNet microwave at seed 1, 45 frames, twice the default noise: the check against the
+// The PartNet microwave at seed 1, 45 frames, twice the default noise, the body poses refitted
+// on all their 2 cm inliers (--refit-residual-factor 0, Katz's refit; with the default cut two
+// features are left out and both hinges are within the target too): the check against the
 // joints finds six features off them, four of the door's and two of the turntable's (18
 // features). Left out, the turntable's joint becomes prismatic, so the pass changed the tree;
 // tried again with the turntable's features kept, it leaves out the door's four and the tree
@@ -557,8 +562,8 @@ TEST(CliRun, ACheckPassThatChangesOneJointStillCleansTheOthers) {
     const auto sim = run_cli({"simulate", "microwave", "--out", (dir / "seq").string(), "--seed",
                               "1", "--noise", "2", "--frames", "45"});
     ASSERT_EQ(sim.exit_code, 0) << sim.err;
-    const auto r = run_cli(
-        {"run", (dir / "seq").string(), "--out", (dir / "res").string(), "--overlay-every", "0"});
+    const auto r = run_cli({"run", (dir / "seq").string(), "--out", (dir / "res").string(),
+                            "--overlay-every", "0", "--refit-residual-factor", "0"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("4 features left out as their body's joint did not explain them"),
               std::string::npos)
@@ -578,25 +583,26 @@ TEST(CliRun, ACheckPassThatChangesOneJointStillCleansTheOthers) {
 // The book at seed 5: the cover's features are lost as it turns edge-on, but a few near the
 // hinge are tracked to the end, and the fit takes the trajectories against the third longest,
 // so that the cover hinges on the slid book rather than on the table. Within the target
-// (measured 1.05 deg, 2.0 mm; without the motion boost 0.52 deg, 0.4 mm; 0.86 deg, 2.0 mm with
-// the 21 px window). At seeds 1, 3 and 4: 1.3 deg / 9.2 mm, 0.5 deg / 10.1 mm and 2.0 deg /
-// 11.7 mm (without the boost 0.9 deg / 10.8 mm, 1.3 deg / 6.0 mm and none); seed 2 finds no
-// cover.
+// (measured 1.25 deg, 3.0 mm; with the body poses' plain refit, --refit-residual-factor 0,
+// 1.14 deg, 2.0 mm). At seeds 1, 3 and 4: 1.23 deg / 7.3 mm, 0.83 deg / 2.8 mm and
+// 0.81 deg / 0.6 mm (with the plain refit 0.24 deg / 5.7 mm, 0.46 deg / 10.1 mm and
+// 0.73 deg / 8.6 mm); seed 2 finds no cover.
 TEST(CliRun, BookCoverHingesOnTheSlidBook) {
     expect_hinge_within(simulated("book", 5), "book cover (seed 5)", 2.0, 0.01, 2);
 }
 
 // The book at seed 3: a few of the book's features take their depth from the table through the
-// spine's gap or past the panels' edges, 5-11 mm off yet within the pose fit's 2 cm; its poses
-// tilt and its cover's hinge is 10.1 mm off (0.46 deg; the oracle that this test can fail).
-// Refitted on the features within 3 times the median residual (--refit-residual-factor 3) the
-// hinge meets the target (measured 0.83 deg, 2.8 mm).
+// spine's gap or past the panels' edges, 5-11 mm off yet within the pose fit's 2 cm. Refitted
+// on all the 2 cm inliers (--refit-residual-factor 0, Katz's refit) its poses tilt and its
+// cover's hinge is 10.1 mm off (0.46 deg; the oracle that this test can fail). Refitted on the
+// features within 3 times the median residual (the default) the hinge meets the target
+// (measured 0.83 deg, 2.8 mm).
 TEST(CliRun, BookCoverWithinTargetWhenThePosesAreRefittedOnTheMeasuredNoise) {
     Scene& book = simulated("book", 3);
-    const nlohmann::json plain = run_joint(book, "plain", {}, 2);
+    const nlohmann::json plain = run_joint(book, "plain", {"--refit-residual-factor", "0"}, 2);
     ASSERT_EQ(plain["estimated_type"], "revolute") << plain.dump();
     EXPECT_GT(plain["axis_position_error_m"].get<double>(), 0.01);
-    const nlohmann::json refit = run_joint(book, "refit", {"--refit-residual-factor", "3"}, 2);
+    const nlohmann::json refit = run_joint(book, "refit", {}, 2);
     ASSERT_EQ(refit["estimated_type"], "revolute") << refit.dump();
     EXPECT_LT(refit["axis_angle_error_deg"].get<double>(), 2.0);
     EXPECT_LT(refit["axis_position_error_m"].get<double>(), 0.01);
@@ -610,7 +616,7 @@ TEST(CliRun, BookCoverWithinTargetWhenThePosesAreRefittedOnTheMeasuredNoise) {
 // model has fewer than --min-cluster-size (8) features (with the 21 px window and a limit of 5,
 // two of two features each were left there and dropped: pipeline::drop_small_bodies). With the
 // boost (the default) the cover has tracks enough for any of the three shares, and its hinge
-// meets the target (measured 1.28 deg, 9.2 mm).
+// meets the target (measured 1.23 deg, 7.3 mm; 0.24 deg, 5.7 mm with the plain refit).
 TEST(CliRun, ClusterShareDecidesWhetherTheBookCoverIsABody) {
     Scene& book = simulated("book");
     const auto hinge_of = [](const nlohmann::json& j) {

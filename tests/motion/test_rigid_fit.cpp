@@ -213,6 +213,97 @@ TEST(RigidFit, NoCutBeyondTwoDepthStepsOrOnFewPoints) {
     }
 }
 
+// The cut written out as RigidFitConfig documents it, the straightforward way (every residual,
+// the sampled median by selection, the kept points marked, Eigen::umeyama), against fit_rigid,
+// which decides from the residuals of its last count whether anything is cut without a
+// selection: the same poses and counts on panels at 0.7-1.5 m with 0-20 points 3-14 mm off.
+TEST(RigidFit, MeasuredNoiseCutEqualsItsDefinition) {
+    std::mt19937 rng(23);
+    std::normal_distribution<double> depth_noise(0.0, 0.0012), lateral_noise(0.0, 0.0004);
+    std::uniform_real_distribution<double> ux(-0.12, 0.12), uy(-0.15, 0.15), off(0.003, 0.014);
+    std::uniform_real_distribution<double> depth(0.7, 1.5);
+    std::uniform_int_distribution<int> count(0, 20);
+    RigidFitConfig plain, cut;
+    plain.refit_residual_factor = 0.0;
+    cut.refit_residual_factor = 3.0;
+    int with_cut = 0, twice = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        const Pose T = se3_exp((Vector6d() << 0.03, -0.02, 0.01, 0.04, 0.01, -0.02).finished());
+        const double z = depth(rng);
+        const int num_off = count(rng);
+        std::vector<Eigen::Vector3d> src, dst;
+        for (int i = 0; i < 90; ++i) {
+            const Eigen::Vector3d p(ux(rng), uy(rng), z);
+            Eigen::Vector3d q =
+                T * p + Eigen::Vector3d(lateral_noise(rng), lateral_noise(rng), depth_noise(rng));
+            if (i < num_off) q.z() += off(rng);
+            src.push_back(p);
+            dst.push_back(q);
+        }
+        // The definition, from the plain fit.
+        const RigidFitResult start = fit_rigid(src, dst, plain);
+        ASSERT_TRUE(start.ok);
+        Pose pose = start.T_dst_src;
+        const double cap2 = cut.inlier_threshold * cut.inlier_threshold;
+        std::vector<bool> previous;
+        int fitted = start.num_fitted, rounds = 0;
+        for (int round = 0; round < 2; ++round) {
+            std::vector<double> e2, in_e2;
+            std::vector<double> floor2;
+            for (size_t k = 0; k < src.size(); ++k) {
+                e2.push_back((pose * src[k] - dst[k]).squaredNorm());
+                const double step = 2.0 * cut.depth_step_at_1m * dst[k].z() * dst[k].z();
+                floor2.push_back(
+                    std::max(cut.min_refit_threshold * cut.min_refit_threshold, step * step));
+                if (e2.back() <= cap2) in_e2.push_back(e2.back());
+            }
+            const int num_in = static_cast<int>(in_e2.size());
+            bool above_floor = false;
+            for (size_t k = 0; k < src.size(); ++k)
+                above_floor |= e2[k] <= cap2 && e2[k] > floor2[k];
+            if (num_in < 30 || !above_floor) break;
+            std::vector<double> sample;
+            const int stride = (num_in + 30) / 31;
+            for (int i = 0; i < num_in; i += stride)
+                sample.push_back(in_e2[static_cast<size_t>(i)]);
+            std::nth_element(sample.begin(), sample.begin() + static_cast<long>(sample.size() / 2),
+                             sample.end());
+            const double measured2 = 9.0 * sample[sample.size() / 2];
+            std::vector<bool> keep;
+            Eigen::Matrix3Xd a(3, 0), b(3, 0);
+            for (size_t k = 0; k < src.size(); ++k) {
+                keep.push_back(e2[k] <= std::min(cap2, std::max(measured2, floor2[k])));
+                if (!keep.back()) continue;
+                a.conservativeResize(3, a.cols() + 1);
+                b.conservativeResize(3, b.cols() + 1);
+                a.col(a.cols() - 1) = src[k];
+                b.col(b.cols() - 1) = dst[k];
+            }
+            const int kept = static_cast<int>(a.cols());
+            if (kept < 30 || kept == num_in || (round > 0 && keep == previous)) break;
+            pose = Pose(Eigen::Matrix4d(Eigen::umeyama(a, b, false)));
+            previous = keep;
+            fitted = kept;
+            ++rounds;
+        }
+        int inliers = 0;
+        for (size_t k = 0; k < src.size(); ++k)
+            inliers += (pose * src[k] - dst[k]).squaredNorm() <= cap2;
+        const RigidFitResult r = fit_rigid(src, dst, cut);
+        ASSERT_TRUE(r.ok) << trial;
+        EXPECT_LT(rotation_distance(r.T_dst_src, pose), 1e-9) << trial;
+        EXPECT_LT(translation_distance(r.T_dst_src, pose), 1e-9) << trial;
+        EXPECT_EQ(r.num_fitted, fitted) << trial;
+        EXPECT_EQ(r.num_inliers, inliers) << trial;
+        with_cut += rounds > 0;
+        twice += rounds > 1;
+    }
+    // Both branches exercised: fits cut (once and twice) and fits left as they were.
+    EXPECT_GE(with_cut, 10);
+    EXPECT_LE(with_cut, 50);
+    EXPECT_GE(twice, 1);
+}
+
 TEST(RigidFit, Deterministic) {
     std::mt19937 rng(11);
     const Pose T = random_pose(rng);

@@ -30,11 +30,11 @@ struct RigidFitConfig {
     /// poses by 0.8-1.2 deg (BENCHMARK.md, "Measured noise in the rigid fit"). 3: for residuals
     /// dominated by depth noise (half-normal) this is 2 sigma, for isotropic noise 4.6 sigma.
     /// Fits of fewer than 30 inliers are not cut (too loose a median: a 20-feature drawer's
-    /// poses got noisier and it was typed revolute). 0 (the default) = the plain refit on every
-    /// inlier (Katz 2013): at 3 the simulated hinges at full length gain (26 of 26 claimed
-    /// within 2 deg / 1 cm against 25), the 45-frame suite is even, and clustering + joints at
-    /// n = 300, k = 150 costs 0.3-0.4 ms more, past the 3 ms budget.
-    double refit_residual_factor = 0.0;
+    /// poses got noisier and it was typed revolute). At 3 (the default) the simulated hinges at
+    /// full length are all within 2 deg / 1 cm (26 of 26 claimed, against 25 with the plain
+    /// refit), the 45-frame suite is even, and clustering + joints at n = 300, k = 150 costs
+    /// 0.1 ms more. 0 = the plain refit on every inlier (Katz 2013).
+    double refit_residual_factor = 3.0;
     double min_refit_threshold = 0.003;  ///< [m]
     /// [m] the sensor's depth step at 1 m; at depth z it is z^2 times this. Kinect v1: 1/8 px
     /// of disparity at f = 575 px and a 7.5 cm baseline, 2.9 mm (1.2 cm at 2 m). The cut above
