@@ -285,37 +285,21 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
         bool refitted = false;  // T_best was refitted on the points kept
         bool counted = true;    // best, best_count and best_sq are T_best's inliers
         for (int round = 0; round < kRefitRounds; ++round) {
+            // After a refit, its pose's inliers, and their residuals for the cut.
+            if (!counted) {
+                best_count = count_inliers(src, dst, T_best, config.inlier_threshold, best, best_sq,
+                                           -1, e2p);
+                counted = true;
+            }
+            const int num_in = best_count;
             // The largest inlier residual above its floor: only such a point can be cut, and
             // none is when it is within the measured noise (0: none above the floor, no median
-            // needed).
+            // needed). The residuals are T_best's, stored by its count.
             double max_cuttable2 = 0.0;
-            int num_in = best_count;
-            if (round == 0) {  // T_best's residuals are in e2_best: no pass over the points
-                for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
-                    const double r2 = e2p[k];
-                    const bool cuttable = r2 <= cap2 && r2 > floor2(k);
-                    max_cuttable2 = std::max(max_cuttable2, cuttable ? r2 : 0.0);
-                }
-            } else {
-                // After a refit: the residuals under the new pose, and its inliers as
-                // count_inliers counts them (no second pass for those).
-                const Eigen::Matrix3d R = T_best.linear();
-                const Eigen::Vector3d t = T_best.translation();
-                num_in = 0;
-                double in_sq = 0.0;
-                for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
-                    const double r2 = (R * src[k] + t - dst[k]).squaredNorm();
-                    e2p[k] = r2;
-                    const bool in = r2 <= cap2;
-                    num_in += in;
-                    in_sq += in ? r2 : 0.0;
-                    const bool cuttable = in && r2 > floor2(k);
-                    max_cuttable2 = std::max(max_cuttable2, cuttable ? r2 : 0.0);
-                }
-                for (size_t k = 0; k < static_cast<size_t>(n); ++k) best[k] = e2p[k] <= cap2;
-                best_count = num_in;
-                best_sq = in_sq;
-                counted = true;
+            for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
+                const double r2 = e2p[k];
+                const bool cuttable = r2 <= cap2 && r2 > floor2(k);
+                max_cuttable2 = std::max(max_cuttable2, cuttable ? r2 : 0.0);
             }
             if (num_in < kMinPointsToTrim || max_cuttable2 == 0.0) break;
             // The median of at most kMedianSample inliers evenly spread over them: the scale of
