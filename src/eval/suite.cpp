@@ -181,16 +181,31 @@ ModelEvaluation evaluate_run(const KinematicModel& estimate, const KinematicMode
                              const EvalConfig& config) {
     if (!tracks || !labels || tracks->num_features() == 0)
         return evaluate_model(estimate, truth, config);
+    // Label images at the mask frames and at every feature's first seen frame: a feature the
+    // segmentation kept that no mask frame sees is labelled where it was found. At the mask
+    // frames alone a body seen only between them (a microwave's turntable, behind its door
+    // but in the last third of the sequence) had no features and went unmatched.
+    const std::vector<int> pixel_frames = evaluation_frames(tracks->num_frames(), mask_frames);
+    std::vector<char> wanted(static_cast<size_t>(tracks->num_frames()), 0);
+    for (const int f : pixel_frames) wanted[static_cast<size_t>(f)] = 1;
+    for (int f = 0; f < tracks->num_features(); ++f)
+        for (int t = 0; t < tracks->num_frames(); ++t)
+            if (tracks->at(f, t).seen) {
+                wanted[static_cast<size_t>(t)] = 1;
+                break;
+            }
     std::vector<cv::Mat> images;
     std::vector<int> frames;
-    for (const int f : evaluation_frames(tracks->num_frames(), mask_frames)) {
+    for (int f = 0; f < tracks->num_frames(); ++f) {
+        if (!wanted[static_cast<size_t>(f)]) continue;
         std::optional<cv::Mat> image = io::read_sequence_labels(sequence_dir, f);
         if (!image) break;  // no labels/ folder: nothing to compare the features with
-        images.push_back(*image);
+        images.push_back(std::move(*image));
         frames.push_back(f);
     }
     if (images.empty()) return evaluate_model(estimate, truth, config);
-    const SegmentationEvidence evidence = collect_evidence(*tracks, *labels, images, frames);
+    const SegmentationEvidence evidence =
+        collect_evidence(*tracks, *labels, images, frames, pixel_frames);
     return evaluate_model(estimate, truth, config, &evidence);
 }
 

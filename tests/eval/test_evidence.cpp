@@ -54,6 +54,38 @@ TEST(Evidence, FeatureLabelsOverlapPixelsAndCentroids) {
     EXPECT_THROW(collect_evidence(tracks, est, {}, {0}), std::invalid_argument);
 }
 
+// Masks scored at frames 0 and 2 of three. Feature 0 is kept on body 1 and seen only at frame
+// 1: it is labelled there, so that its body is matched. Feature 1, seen only at frame 1 too but
+// dropped by the segmentation, stays unlabelled, as the adjusted Rand index always sampled
+// dropped features at the scored frames. Feature 2 is seen at frames 1 and 2 and labelled at
+// 2, a scored frame, where it has moved onto the background.
+TEST(Evidence, KeptFeatureSeenOnlyBetweenTheScoredFramesIsLabelledWhereItWasFound) {
+    FeatureTracks t(3, 3);
+    const auto see = [&](int f, int frame, Eigen::Vector2f px) {
+        TrackObservation& o = t.at(f, frame);
+        o.seen = o.has_point = true;
+        o.pixel = px;
+        o.point = Eigen::Vector3f(0.01f * px.x(), 0.01f * px.y(), 1.0f);
+    };
+    see(0, 1, {12, 7});
+    see(1, 1, {14, 8});
+    see(2, 1, {15, 9});
+    see(2, 2, {30, 20});
+    const std::vector<int> est{1, -1, 1};
+    const std::vector<cv::Mat> images{labels_image(), labels_image(), labels_image()};
+    const SegmentationEvidence ev = collect_evidence(t, est, images, {0, 1, 2}, {0, 2});
+    EXPECT_EQ(ev.true_labels, (std::vector<int>{1, -1, 0}));
+    EXPECT_EQ(ev.feature_overlap.at({1, 1}), 1);
+    EXPECT_EQ(ev.feature_overlap.at({0, 1}), 1);
+    EXPECT_EQ(ev.mask_frames, 2);  // masks at the scored frames only
+    EXPECT_NEAR(ev.true_centroids.at(1).x(), 0.12, 1e-6);
+    // Given only the scored frames, the kept feature is not seen there and stays unlabelled.
+    const SegmentationEvidence sampled =
+        collect_evidence(t, est, {labels_image(), labels_image()}, {0, 2});
+    EXPECT_EQ(sampled.true_labels, (std::vector<int>{-1, -1, 0}));
+    EXPECT_EQ(sampled.feature_overlap.count({1, 1}), 0u);
+}
+
 TEST(TracksCsv, RoundTripAndErrors) {
     std::vector<int> est;
     FeatureTracks tracks = make_tracks(est);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "articulate/core/error.hpp"
@@ -106,6 +107,37 @@ TEST(Suite, CaseThatCannotRunReportsWhy) {
     const CaseResult r = run_case(c, options);
     EXPECT_FALSE(r.ok);
     EXPECT_NE(r.message.find("no-such-scene"), std::string::npos) << r.message;
+}
+
+// The PartNet microwave as the suite renders it (45 frames per segment): its turntable turns
+// behind the closed door in the second segment and is seen only in the third, while the door
+// is open, so none of the three frames whose masks are scored (0, 67, 134) sees it. Its
+// features, labelled where they were found, match it to the estimated body that carries them,
+// and its hinge is scored against the truth: within 2 deg / 1 cm (measured 0.50 deg, 1.0 mm).
+// Labelled at the scored frames alone it was unmatched and its joint counted missing.
+TEST(Suite, BodySeenOnlyBetweenTheScoredFramesIsMatchedAndItsHingeScored) {
+    ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Microwave/7119/mobility.urdf");
+    std::vector<SuiteCase> cases = make_suite("partnet", test::data_root(), 45);
+    const auto it = std::find_if(cases.begin(), cases.end(),
+                                 [](const SuiteCase& c) { return c.scene == "Microwave/7119"; });
+    ASSERT_NE(it, cases.end());
+    test::TempDir work;
+    SuiteOptions options;
+    options.work_dir = work.path();
+    const CaseResult r = run_case(*it, options);
+    ASSERT_TRUE(r.ok) << r.message;
+    ASSERT_TRUE(r.evaluation.has_value());
+    const ModelEvaluation& e = *r.evaluation;
+    bool scored = false;
+    for (const JointScore& j : e.joints) {
+        if (j.true_child != 2) continue;
+        scored = true;
+        ASSERT_TRUE(j.estimated_type.has_value()) << "turntable joint missing";
+        EXPECT_EQ(*j.estimated_type, JointType::Revolute);
+        EXPECT_LT(j.axis_angle_deg, 2.0);
+        EXPECT_LT(j.axis_position_m, 0.01);
+    }
+    EXPECT_TRUE(scored);
 }
 
 }  // namespace

@@ -13,7 +13,8 @@
 namespace articulate::eval {
 
 struct SegmentationEvidence {
-    std::vector<int> true_labels;  ///< per feature: label image at its first seen pixel; -1 unknown
+    std::vector<int>
+        true_labels;  ///< per feature: label image at its pixel (see collect_evidence); -1 unknown
     std::vector<int> estimated_labels;  ///< per feature, as the run assigned them (-1 dropped)
     /// Features shared between true body i and estimated body j, and per body totals
     /// (features with a known true label only).
@@ -28,12 +29,16 @@ struct SegmentationEvidence {
     std::map<int, Eigen::Vector3d> true_centroids;
 };
 
-/// label_images[k] is the true label image (CV_16UC1) of frame frames[k]; frames may be a
-/// subset of the sequence (masks are only scored there). The true label of a feature is read
-/// at the first of these frames where it is seen.
+/// label_images[k] is the true label image (CV_16UC1) of frame frames[k] (frames ascending);
+/// frames may be a subset of the sequence. The masks are scored at `pixel_frames` (a subset of
+/// frames; empty: all of them), and a feature's true label (and its point for the centroids)
+/// is read at the first of them where it is seen. A feature the segmentation kept that none of
+/// them sees is read at the first of the other frames that sees it: evaluate_run gives every
+/// feature's first seen frame, so a body seen only between the scored frames is matched too.
 SegmentationEvidence collect_evidence(const FeatureTracks& tracks, const std::vector<int>& labels,
                                       const std::vector<cv::Mat>& label_images,
-                                      const std::vector<int>& frames);
+                                      const std::vector<int>& frames,
+                                      const std::vector<int>& pixel_frames = {});
 
 /// Convex-hull mask (CV_8UC1) of the given pixels; empty mask for fewer than 3 pixels.
 cv::Mat hull_mask(const std::vector<cv::Point2f>& pixels, cv::Size size);
