@@ -181,19 +181,22 @@ ModelEvaluation evaluate_run(const KinematicModel& estimate, const KinematicMode
                              const EvalConfig& config) {
     if (!tracks || !labels || tracks->num_features() == 0)
         return evaluate_model(estimate, truth, config);
-    // Label images at the mask frames and at every feature's first seen frame: a feature the
-    // segmentation kept that no mask frame sees is labelled where it was found. At the mask
+    // Label images at the mask frames and at the first seen frame of every feature the
+    // segmentation kept: one that no mask frame sees is labelled where it was found. At the mask
     // frames alone a body seen only between them (a microwave's turntable, behind its door
     // but in the last third of the sequence) had no features and went unmatched.
     const std::vector<int> pixel_frames = evaluation_frames(tracks->num_frames(), mask_frames);
     std::vector<char> wanted(static_cast<size_t>(tracks->num_frames()), 0);
     for (const int f : pixel_frames) wanted[static_cast<size_t>(f)] = 1;
-    for (int f = 0; f < tracks->num_features(); ++f)
+    for (int f = 0; f < tracks->num_features(); ++f) {
+        if (static_cast<size_t>(f) >= labels->size() || (*labels)[static_cast<size_t>(f)] < 0)
+            continue;  // dropped: labelled at the mask frames only
         for (int t = 0; t < tracks->num_frames(); ++t)
             if (tracks->at(f, t).seen) {
                 wanted[static_cast<size_t>(t)] = 1;
                 break;
             }
+    }
     std::vector<cv::Mat> images;
     std::vector<int> frames;
     for (int f = 0; f < tracks->num_frames(); ++f) {

@@ -33,8 +33,9 @@ struct SegmentationEvidence {
 /// frames may be a subset of the sequence. The masks are scored at `pixel_frames` (a subset of
 /// frames; empty: all of them), and a feature's true label (and its point for the centroids)
 /// is read at the first of them where it is seen. A feature the segmentation kept that none of
-/// them sees is read at the first of the other frames that sees it: evaluate_run gives every
-/// feature's first seen frame, so a body seen only between the scored frames is matched too.
+/// them sees is read at the first of the other frames that sees it: evaluate_run gives the
+/// first seen frame of every kept feature, so a body seen only between the scored frames is
+/// matched too.
 SegmentationEvidence collect_evidence(const FeatureTracks& tracks, const std::vector<int>& labels,
                                       const std::vector<cv::Mat>& label_images,
                                       const std::vector<int>& frames,
