@@ -183,8 +183,8 @@ ModelEvaluation evaluate_run(const KinematicModel& estimate, const KinematicMode
         return evaluate_model(estimate, truth, config);
     // Label images at the mask frames and at the first seen frame of every feature the
     // segmentation kept: one that no mask frame sees is labelled where it was found. At the mask
-    // frames alone a body seen only between them (a microwave's turntable, behind its door
-    // but in the last third of the sequence) had no features and went unmatched.
+    // frames alone a body seen only between them (a microwave's turntable, behind the closed
+    // door in the middle third and seen only in the last) had no features and went unmatched.
     const std::vector<int> pixel_frames = evaluation_frames(tracks->num_frames(), mask_frames);
     std::vector<char> wanted(static_cast<size_t>(tracks->num_frames()), 0);
     for (const int f : pixel_frames) wanted[static_cast<size_t>(f)] = 1;

@@ -13,8 +13,8 @@
 namespace articulate::eval {
 
 struct SegmentationEvidence {
-    std::vector<int>
-        true_labels;  ///< per feature: label image at its pixel (see collect_evidence); -1 unknown
+    /// Per feature: the label image at its pixel (which frame: collect_evidence); -1 unknown.
+    std::vector<int> true_labels;
     std::vector<int> estimated_labels;  ///< per feature, as the run assigned them (-1 dropped)
     /// Features shared between true body i and estimated body j, and per body totals
     /// (features with a known true label only).
