@@ -135,6 +135,55 @@ TEST(CliEval, BadInputExitsTwoAndNamesTheFile) {
     EXPECT_FALSE(fs::exists(dir / "run" / "eval.json"));
 }
 
+// Label images are read at the mask frames and where each kept feature was first seen: a
+// labels/ folder that stops short of such a frame, or holds an empty image there, is bad input
+// named by folder and frame (or file), and nothing is written.
+TEST(CliEval, TruncatedOrEmptyLabelImagesExitTwoAndWriteNothing) {
+    test::TempDir dir;
+    const fs::path run = dir / "run", seq = dir / "seq";
+    fs::create_directories(run);
+    fs::create_directories(seq / "labels");
+    io::write_model_json(run / "model.json", drawer_model(0.01));
+    io::write_model_json(seq / "ground_truth.json", drawer_model(0.01));
+    const auto label_file = [&](int t) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%06d.png", t);
+        return seq / "labels" / name;
+    };
+    cv::Mat labels = cv::Mat::zeros(40, 60, CV_16UC1);
+    labels(cv::Rect(20, 10, 20, 20)).setTo(1);
+    ASSERT_TRUE(cv::imwrite(label_file(0).string(), labels));
+    ASSERT_TRUE(cv::imwrite(label_file(1).string(), labels));
+    // Feature 0 on the drawer from frame 0; feature 1, kept on it, seen only from frame 3.
+    FeatureTracks tracks(2, 4);
+    for (int t = 0; t < 4; ++t) {
+        tracks.at(0, t).seen = true;
+        tracks.at(0, t).pixel = Eigen::Vector2f(25, 15);
+    }
+    tracks.at(1, 3).seen = true;
+    tracks.at(1, 3).pixel = Eigen::Vector2f(30, 20);
+    eval::write_tracks_csv(run / "tracks.csv", tracks, {1, 1});
+    auto r = test::run_cli({"eval", run.string(), seq.string(), "--mask-frames", "1"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("labels"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("no label image for frame 3"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(run / "eval.json"));
+    ASSERT_TRUE(cv::imwrite(label_file(2).string(), labels));
+    test::write_text(label_file(3), "");
+    r = test::run_cli({"eval", run.string(), seq.string(), "--mask-frames", "1"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("000003.png"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("empty file"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(run / "eval.json"));
+    // Complete, the kept feature seen only at frame 3 is labelled there (on the drawer).
+    ASSERT_TRUE(cv::imwrite(label_file(3).string(), labels));
+    r = test::run_cli({"eval", run.string(), seq.string(), "--mask-frames", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(test::read_text(run / "eval.json"));
+    EXPECT_EQ(j["matching"], "overlap");
+    EXPECT_EQ(j["bodies"][1]["estimated_id"], 1);
+}
+
 TEST(CliEval, LogsSuitePrintsTheMechanismTable) {
     ARTICULATE_REQUIRE_DATA(logs, "articulation-logs");
     test::TempDir dir;
