@@ -49,6 +49,7 @@ struct RunOptions {
     std::optional<int> max_joint_check_passes;
     std::optional<double> min_piece_explained_share;
     bool no_free_motion_test = false;
+    std::optional<double> noise_reference_depth;  ///< [m] depth-scaled joint-fit noise (0: fixed)
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;
     PipelineTuning tuning;

@@ -146,6 +146,23 @@ Joint to_model_joint(int parent, int child, const JointFitResult& fit,
     return j;
 }
 
+/// [m] Median depth (camera z) of the features at their first observation with a 3-D point;
+/// NaN when none has one.
+double median_first_depth(const FeatureTracks& tracks, const std::vector<int>& features) {
+    std::vector<double> z;
+    z.reserve(features.size());
+    for (int f : features)
+        for (int t = 0; t < tracks.num_frames(); ++t)
+            if (const auto& o = tracks.at(f, t); o.has_point) {
+                z.push_back(static_cast<double>(o.point.z()));
+                break;
+            }
+    if (z.empty()) return std::numeric_limits<double>::quiet_NaN();
+    auto mid = z.begin() + static_cast<long>(z.size() / 2);
+    std::nth_element(z.begin(), mid, z.end());
+    return *mid;
+}
+
 }  // namespace
 
 bool KinematicsConfig::is_valid(std::string* why) const {
@@ -164,6 +181,10 @@ bool KinematicsConfig::is_valid(std::string* why) const {
     }
     if (!(min_parent_share >= 0.0 && min_parent_share < 1.0)) {
         if (why) *why = "min_parent_share must lie in [0, 1)";
+        return false;
+    }
+    if (!(noise_reference_depth >= 0.0) || !std::isfinite(noise_reference_depth)) {
+        if (why) *why = "noise_reference_depth must be >= 0 [m] (0: fixed noise)";
         return false;
     }
     if (!(max_hinge_axis_std > 0.0) || !(max_hinge_origin_std > 0.0)) {
@@ -204,6 +225,18 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
         body.trajectory = T_camera_body[static_cast<size_t>(b)];
         result.model.bodies.push_back(std::move(body));
     }
+    // The joint fit's noise per child body (KinematicsConfig::noise_reference_depth).
+    std::vector<JointFitConfig> joint_config(static_cast<size_t>(B), config.joint);
+    if (config.noise_reference_depth > 0.0)
+        for (int b = 0; b < B; ++b) {
+            const double z = median_first_depth(tracks, members[static_cast<size_t>(b)]);
+            const double scale = z / config.noise_reference_depth;
+            if (!(scale > 1.0)) continue;  // also NaN: no feature with depth
+            JointFitConfig& jc = joint_config[static_cast<size_t>(b)];
+            jc.noise_sigma *= scale * scale;
+            jc.inlier_threshold *= scale * scale;
+            jc.free_motion_min_sigma *= scale * scale;
+        }
     auto usable = [&](int b) {
         return static_cast<int>(members[static_cast<size_t>(b)].size()) >= config.min_features &&
                first_valid(T_camera_body[static_cast<size_t>(b)]) >= 0;
@@ -218,16 +251,17 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
         const auto& Tp = T_camera_body[static_cast<size_t>(parent)];
         const auto& Tc = T_camera_body[static_cast<size_t>(child)];
         const std::vector<int>& features = members[static_cast<size_t>(child)];
+        const JointFitConfig& jc = joint_config[static_cast<size_t>(child)];
         auto seen = observed.find(child);
         if (seen == observed.end())
             seen = observed.emplace(child, observed_frames(tracks, features)).first;
         // On the heap: the kept keyframe data points into its trajectories.
         auto in_parent = std::make_unique<ChildInParent>(
-            child_in_parent(tracks, features, seen->second, Tp, config.joint));
+            child_in_parent(tracks, features, seen->second, Tp, jc));
         in_parent->relative = relative_poses(Tp, Tc);
         result.pairs.push_back(detail::fit_joint_chosen(in_parent->chosen, in_parent->choice,
                                                         tracks.num_frames(), in_parent->relative,
-                                                        config.joint, &in_parent->data));
+                                                        jc, &in_parent->data));
         // Kept for the refinement, should the joint enter the tree.
         if (result.pairs.back().type == JointType::Revolute)
             revolute_inputs.emplace(key, std::move(in_parent));
@@ -308,7 +342,7 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
                 // (JointFitConfig::max_hinge_trajectories), they are mapped into the parent's
                 // frame now that the joint is in the tree.
                 const ChildInParent& fit_input = *in->second;
-                const JointFitConfig& jc = config.joint;
+                const JointFitConfig& jc = joint_config[static_cast<size_t>(best_v)];
                 if (detail::hinge_takes_others(fit_input.chosen.size(), jc)) {
                     JointFitConfig hinge = jc;
                     hinge.max_trajectories = jc.max_hinge_trajectories;

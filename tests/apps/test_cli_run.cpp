@@ -530,16 +530,24 @@ TEST(CliRun, AWheelIsNoPieceOfTheTruck) {
 // more) is merged as a piece whatever its own joint turns (Katz2013Config::max_piece_rotation's
 // exception): 3 bodies, as without the rotation limit; without the merge of pieces
 // (--min-piece-explained-share 0, the oracle that the test can fail) the piece is a fourth.
+// Both with the joint fit's noise fixed (--noise-reference-depth 0): the piece's features take
+// their depth from the surface behind the thin part (median 2.8 m; the glasses stand at 1.6 m),
+// where the scaled noise makes the piece rigid on its part, and it is merged that way too (3
+// bodies at the defaults, checked).
 TEST(CliRun, APieceTheLargerBodyExplainsWhollyIsMergedWhateverItsJoint) {
     ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/EyeGlasses/101284/mobility.urdf");
     TempDir dir;
     const auto sim = run_cli({"simulate", "--urdf", urdf.string(), "--out", (dir / "seq").string(),
                               "--frames", "135", "--seed", "1"});
     ASSERT_EQ(sim.exit_code, 0) << sim.err;
-    for (const char* share : {"0.6", "0"}) {
+    for (const char* share : {"0.6", "0", "default"}) {
         const fs::path out = dir / (std::string("res_") + share);
-        const auto r = run_cli({"run", (dir / "seq").string(), "--out", out.string(),
-                                "--overlay-every", "0", "--min-piece-explained-share", share});
+        std::vector<std::string> args{"run",        (dir / "seq").string(), "--out",
+                                      out.string(), "--overlay-every",      "0"};
+        if (std::string(share) != "default")
+            args.insert(args.end(),
+                        {"--min-piece-explained-share", share, "--noise-reference-depth", "0"});
+        const auto r = run_cli(args);
         ASSERT_EQ(r.exit_code, 0) << r.err;
         EXPECT_EQ(io::read_model_json(out / "model.json").bodies.size(),
                   std::string(share) == "0" ? 4u : 3u)
@@ -803,6 +811,8 @@ TEST(CliRun, BadInputExitsTwoAndWritesNothing) {
           std::tuple{"--max-joint-check-passes", "-1", "max_joint_check_passes"},
           std::tuple{"--min-piece-explained-share", "1.2", "min_piece_explained_share"},
           std::tuple{"--max-piece-rotation", "0", "max_piece_rotation"},
+          std::tuple{"--noise-reference-depth", "-1", "noise_reference_depth"},
+          std::tuple{"--noise-reference-depth", "nan", "noise_reference_depth"},
           std::tuple{"--motion-boost", "0.5", "motion_boost must be in [1, 100]"},
           std::tuple{"--motion-boost", "inf", "motion_boost must be in [1, 100]"}}) {
         r = run_cli(

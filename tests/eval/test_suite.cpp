@@ -109,6 +109,23 @@ TEST(Suite, CaseThatCannotRunReportsWhy) {
     EXPECT_NE(r.message.find("no-such-scene"), std::string::npos) << r.message;
 }
 
+/// The PartNet suite's case of `scene` (45 frames per segment), run as the suite runs it; not ok
+/// with a message when the suite has no such case.
+CaseResult run_partnet_case(const std::string& scene) {
+    const std::vector<SuiteCase> cases = make_suite("partnet", test::data_root(), 45);
+    const auto it = std::find_if(cases.begin(), cases.end(),
+                                 [&](const SuiteCase& c) { return c.scene == scene; });
+    if (it == cases.end()) {
+        CaseResult none;
+        none.message = "the partnet suite has no case " + scene;
+        return none;
+    }
+    test::TempDir work;
+    SuiteOptions options;
+    options.work_dir = work.path();
+    return run_case(*it, options);
+}
+
 // The PartNet microwave as the suite renders it (45 frames per segment): its turntable turns
 // behind the closed door in the second segment and is seen only in the third, while the door
 // is open, so none of the three frames whose masks are scored (0, 67, 134) sees it. Its
@@ -117,14 +134,7 @@ TEST(Suite, CaseThatCannotRunReportsWhy) {
 // Labelled at the scored frames alone it was unmatched and its joint counted missing.
 TEST(Suite, BodySeenOnlyBetweenTheScoredFramesIsMatchedAndItsHingeScored) {
     ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Microwave/7119/mobility.urdf");
-    std::vector<SuiteCase> cases = make_suite("partnet", test::data_root(), 45);
-    const auto it = std::find_if(cases.begin(), cases.end(),
-                                 [](const SuiteCase& c) { return c.scene == "Microwave/7119"; });
-    ASSERT_NE(it, cases.end());
-    test::TempDir work;
-    SuiteOptions options;
-    options.work_dir = work.path();
-    const CaseResult r = run_case(*it, options);
+    const CaseResult r = run_partnet_case("Microwave/7119");
     ASSERT_TRUE(r.ok) << r.message;
     ASSERT_TRUE(r.evaluation.has_value());
     const ModelEvaluation& e = *r.evaluation;
@@ -138,6 +148,30 @@ TEST(Suite, BodySeenOnlyBetweenTheScoredFramesIsMatchedAndItsHingeScored) {
         EXPECT_LT(j.axis_position_m, 0.01);
     }
     EXPECT_TRUE(scored);
+}
+
+// The PartNet box as the suite renders it, 3 m from the camera, where the Kinect's depth noise
+// is 2.4 times that at 2 m: its lids' circles held 66-79 % of their observations at the joint
+// fit's fixed 1.5 cm, under Katz's 80 %, and lids 2 and 4 were typed disconnected. With the
+// fit's noise scaled by the lid's depth (kinematics::KinematicsConfig::noise_reference_depth)
+// lids 2, 3 and 4 are hinges within 2 deg / 1 cm of the truth (measured 0.75 deg / 6.9 mm,
+// 0.27 deg / 3.4 mm, 0.19 deg / 2.7 mm). Lid 1 is left out: its features went to bodies
+// mixed with the other lids' (BENCHMARK.md).
+TEST(Suite, FarLidsAreHingesWithTheNoiseOfTheirDepth) {
+    ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Box/100154/mobility.urdf");
+    const CaseResult r = run_partnet_case("Box/100154");
+    ASSERT_TRUE(r.ok) << r.message;
+    ASSERT_TRUE(r.evaluation.has_value());
+    int scored = 0;
+    for (const JointScore& j : r.evaluation->joints) {
+        if (j.true_child < 2) continue;
+        ++scored;
+        ASSERT_TRUE(j.estimated_type.has_value()) << "lid " << j.true_child << " missing";
+        EXPECT_EQ(*j.estimated_type, JointType::Revolute) << "lid " << j.true_child;
+        EXPECT_LT(j.axis_angle_deg, 2.0) << "lid " << j.true_child;
+        EXPECT_LT(j.axis_position_m, 0.01) << "lid " << j.true_child;
+    }
+    EXPECT_EQ(scored, 3);
 }
 
 }  // namespace

@@ -78,6 +78,17 @@ Scene make_scene(int frames, bool moving_camera) {
     return s;
 }
 
+/// Every feature point of the scene measured as a Kinect would (test::kinect_measure), after
+/// moving it by `shift` in the camera frame.
+void measure_with_kinect(Scene& s, std::mt19937& rng,
+                         const Eigen::Vector3d& shift = Eigen::Vector3d::Zero()) {
+    for (int f = 0; f < s.tracks.num_features(); ++f)
+        for (int t = 0; t < s.tracks.num_frames(); ++t) {
+            TrackObservation& o = s.tracks.at(f, t);
+            o.point = test::kinect_measure(o.point.cast<double>() + shift, rng).cast<float>();
+        }
+}
+
 /// The joint of `child`, expected to hang from `parent` with `type`; nullptr if it has none.
 const Joint* expect_joint(const KinematicModel& m, int child, int parent, JointType type) {
     const Joint* j = m.joint_to(child);
@@ -147,11 +158,7 @@ TEST(KinematicStructure, KinectNoiseWithinTargets) {
     for (unsigned seed = 1; seed <= 2; ++seed) {
         Scene s = make_scene(60, false);
         std::mt19937 rng(seed);
-        for (int f = 0; f < s.tracks.num_features(); ++f)
-            for (int t = 0; t < s.tracks.num_frames(); ++t) {
-                TrackObservation& o = s.tracks.at(f, t);
-                o.point = test::kinect_measure(o.point.cast<double>(), rng).cast<float>();
-            }
+        measure_with_kinect(s, rng);
         const auto poses = motion::estimate_body_poses(s.tracks, s.labels, 5, motion::BodyPosesConfig{});
         const KinematicsResult r = estimate_kinematics(s.tracks, s.labels, poses.T_camera_body, KinematicsConfig{});
         ASSERT_TRUE(r.ok) << r.message;
@@ -176,6 +183,71 @@ TEST(KinematicStructure, KinectNoiseWithinTargets) {
     }
 }
 
+// KinematicsConfig::noise_reference_depth: the door moved 1 m farther from the camera (to 3 m)
+// and measured as a Kinect would, whose depth noise grows as z^2 (2.6 cm quantisation steps
+// there against 1.2 cm at 2 m). With the fit's noise fixed at its 2 m values the door's circles
+// hold 61-77 % of its observations over eight noise seeds, under Katz's 80 %, and it is never
+// typed revolute; with the noise scaled by its depth it is in every seed. The oracle is the
+// exact synthetic motion: at 2.25 times the noise of 2 m the hinges measured 0.3-5.4 deg and
+// 2-40 mm off (medians 0.85 deg, 11 mm), so the bounds are on the medians, and loose on each.
+TEST(KinematicStructure, FarHingeIsFoundWithTheNoiseOfItsDepth) {
+    const Eigen::Vector3d shift(0.0, 0.0, 1.0);
+    std::vector<double> angles, offsets, last_values;
+    for (unsigned seed = 1; seed <= 8; ++seed) {
+        Scene s = make_scene(60, false);
+        std::mt19937 rng(seed);
+        measure_with_kinect(s, rng, shift);
+        for (int& l : s.labels)
+            if (l >= 2) l = -1;  // the static body and the door
+        const auto poses = motion::estimate_body_poses(s.tracks, s.labels, 2, {});
+        KinematicsConfig fixed;
+        fixed.noise_reference_depth = 0.0;
+        const KinematicsResult before =
+            estimate_kinematics(s.tracks, s.labels, poses.T_camera_body, fixed);
+        ASSERT_TRUE(before.ok) << before.message;
+        ASSERT_EQ(before.pairs.size(), 1u);
+        EXPECT_LT(before.pairs[0].fitness[static_cast<size_t>(JointType::Revolute)],
+                  fixed.joint.min_fitness)
+            << seed;
+        ASSERT_NE(before.model.joint_to(1), nullptr);
+        EXPECT_NE(before.model.joint_to(1)->type, JointType::Revolute) << seed;
+
+        const KinematicsResult r =
+            estimate_kinematics(s.tracks, s.labels, poses.T_camera_body, KinematicsConfig{});
+        ASSERT_TRUE(r.ok) << r.message;
+        const Joint* door = expect_joint(r.model, 1, 0, JointType::Revolute);
+        ASSERT_NE(door, nullptr);
+        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+        for (int f = 0; f < s.tracks.num_features(); ++f)
+            if (s.labels[static_cast<size_t>(f)] == 1)
+                centroid += s.tracks.at(f, 0).point.cast<double>() / 30.0;
+        angles.push_back(test::axis_angle_deg(door->axis, s.door_axis));
+        offsets.push_back(test::axis_position_error(s.door_point + shift, s.door_axis, door->origin,
+                                                    door->axis, centroid));
+        last_values.push_back(std::abs(door->values.back() - 50.0 * kDeg) / kDeg);
+        EXPECT_LT(angles.back(), 6.0) << seed;
+        EXPECT_LT(offsets.back(), 0.05) << seed;
+    }
+    const auto median = [](std::vector<double> x) {
+        std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
+        return x[x.size() / 2];
+    };
+    ASSERT_EQ(angles.size(), 8u);
+    EXPECT_LT(median(angles), 1.5);
+    EXPECT_LT(median(offsets), 0.015);
+    EXPECT_LT(median(last_values), 2.0);
+    std::cout << "door at 3 m, medians over 8 seeds: " << median(angles) << " deg, "
+              << median(offsets) << " m, last value " << median(last_values) << " deg off\n";
+}
+
+TEST(KinematicStructure, NegativeNoiseReferenceDepthIsRejected) {
+    KinematicsConfig c;
+    c.noise_reference_depth = -1.0;
+    std::string why;
+    EXPECT_FALSE(c.is_valid(&why));
+    EXPECT_NE(why.find("noise_reference_depth"), std::string::npos) << why;
+}
+
 // apply_hinge_spread_limit types a hinge disconnected only when its bootstrap spread passes a
 // limit: the door under Kinect noise spreads far less than the defaults (15 deg, 10 cm) and stays
 // a hinge; with the origin limit at half the spread it measured, it becomes disconnected with
@@ -184,11 +256,7 @@ TEST(KinematicStructure, KinectNoiseWithinTargets) {
 TEST(KinematicStructure, HingeWhoseSpreadPassesTheLimitIsTypedDisconnected) {
     Scene s = make_scene(60, false);
     std::mt19937 rng(1);
-    for (int f = 0; f < s.tracks.num_features(); ++f)
-        for (int t = 0; t < s.tracks.num_frames(); ++t) {
-            TrackObservation& o = s.tracks.at(f, t);
-            o.point = test::kinect_measure(o.point.cast<double>(), rng).cast<float>();
-        }
+    measure_with_kinect(s, rng);
     const auto poses = motion::estimate_body_poses(s.tracks, s.labels, 5, {});
     KinematicsConfig config;
     config.joint.hinge_resamples = 32;
