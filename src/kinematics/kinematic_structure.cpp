@@ -146,9 +146,11 @@ Joint to_model_joint(int parent, int child, const JointFitResult& fit,
     return j;
 }
 
-/// [m] Median depth (camera z) of the features at their first observation with a 3-D point;
-/// NaN when none has one.
-double median_first_depth(const FeatureTracks& tracks, const std::vector<int>& features) {
+}  // namespace
+
+double depth_noise_scale(const FeatureTracks& tracks, const std::vector<int>& features,
+                         double reference_depth) {
+    if (!(reference_depth > 0.0)) return 1.0;
     std::vector<double> z;
     z.reserve(features.size());
     for (int f : features)
@@ -157,13 +159,12 @@ double median_first_depth(const FeatureTracks& tracks, const std::vector<int>& f
                 z.push_back(static_cast<double>(o.point.z()));
                 break;
             }
-    if (z.empty()) return std::numeric_limits<double>::quiet_NaN();
+    if (z.empty()) return 1.0;
     auto mid = z.begin() + static_cast<long>(z.size() / 2);
     std::nth_element(z.begin(), mid, z.end());
-    return *mid;
+    const double r = *mid / reference_depth;
+    return r > 1.0 ? r * r : 1.0;
 }
-
-}  // namespace
 
 bool KinematicsConfig::is_valid(std::string* why) const {
     if (!joint.is_valid(why)) return false;
@@ -227,16 +228,14 @@ KinematicsResult estimate_kinematics(const FeatureTracks& tracks, const std::vec
     }
     // The joint fit's noise per child body (KinematicsConfig::noise_reference_depth).
     std::vector<JointFitConfig> joint_config(static_cast<size_t>(B), config.joint);
-    if (config.noise_reference_depth > 0.0)
-        for (int b = 0; b < B; ++b) {
-            const double z = median_first_depth(tracks, members[static_cast<size_t>(b)]);
-            const double scale = z / config.noise_reference_depth;
-            if (!(scale > 1.0)) continue;  // also NaN: no feature with depth
-            JointFitConfig& jc = joint_config[static_cast<size_t>(b)];
-            jc.noise_sigma *= scale * scale;
-            jc.inlier_threshold *= scale * scale;
-            jc.free_motion_min_sigma *= scale * scale;
-        }
+    for (int b = 0; b < B; ++b) {
+        const double scale = depth_noise_scale(tracks, members[static_cast<size_t>(b)],
+                                               config.noise_reference_depth);
+        JointFitConfig& jc = joint_config[static_cast<size_t>(b)];
+        jc.noise_sigma *= scale;
+        jc.inlier_threshold *= scale;
+        jc.free_motion_min_sigma *= scale;
+    }
     auto usable = [&](int b) {
         return static_cast<int>(members[static_cast<size_t>(b)].size()) >= config.min_features &&
                first_valid(T_camera_body[static_cast<size_t>(b)]) >= 0;
