@@ -139,9 +139,9 @@ void add_run(CLI::App& app, Action& action) {
                   "hinge's poses with a slow drift) explains the child better: a body pushed "
                   "and turned on the table");
     cmd->add_option("--noise-reference-depth", opts->noise_reference_depth,
-                    "the joint fit's noise (5 mm, 1.5 cm inlier threshold) holds up to this "
-                    "depth [m]; a body farther away has it scaled with depth^2, as Kinect depth "
-                    "noise (default 2; 0: fixed)");
+                    "the joint fit's noise (5 mm, 1.5 cm inlier threshold) and the body poses' "
+                    "inlier threshold (2 cm) hold up to this depth [m]; a body farther away has "
+                    "them scaled with depth^2, as Kinect depth noise (default 2; 0: fixed)");
     cmd->add_option("--keyframe-interval", opts->keyframe_interval,
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,

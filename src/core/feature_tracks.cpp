@@ -1,5 +1,7 @@
 #include "articulate/core/feature_tracks.hpp"
 
+#include <algorithm>
+
 namespace articulate {
 
 FeatureTracks::FeatureTracks(int num_features, int num_frames)
@@ -31,6 +33,24 @@ int FeatureTracks::num_points(int feature) const {
     int n = 0;
     for (int t = 0; t < num_frames_; ++t) n += at(feature, t).has_point ? 1 : 0;
     return n;
+}
+
+double depth_noise_scale(const FeatureTracks& tracks, const std::vector<int>& features,
+                         double reference_depth) {
+    if (!(reference_depth > 0.0)) return 1.0;
+    std::vector<double> z;
+    z.reserve(features.size());
+    for (int f : features)
+        for (int t = 0; t < tracks.num_frames(); ++t)
+            if (const TrackObservation& o = tracks.at(f, t); o.has_point) {
+                z.push_back(static_cast<double>(o.point.z()));
+                break;
+            }
+    if (z.empty()) return 1.0;
+    auto mid = z.begin() + static_cast<long>(z.size() / 2);
+    std::nth_element(z.begin(), mid, z.end());
+    const double r = *mid / reference_depth;
+    return r > 1.0 ? r * r : 1.0;
 }
 
 }  // namespace articulate

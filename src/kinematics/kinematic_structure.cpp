@@ -148,24 +148,6 @@ Joint to_model_joint(int parent, int child, const JointFitResult& fit,
 
 }  // namespace
 
-double depth_noise_scale(const FeatureTracks& tracks, const std::vector<int>& features,
-                         double reference_depth) {
-    if (!(reference_depth > 0.0)) return 1.0;
-    std::vector<double> z;
-    z.reserve(features.size());
-    for (int f : features)
-        for (int t = 0; t < tracks.num_frames(); ++t)
-            if (const auto& o = tracks.at(f, t); o.has_point) {
-                z.push_back(static_cast<double>(o.point.z()));
-                break;
-            }
-    if (z.empty()) return 1.0;
-    auto mid = z.begin() + static_cast<long>(z.size() / 2);
-    std::nth_element(z.begin(), mid, z.end());
-    const double r = *mid / reference_depth;
-    return r > 1.0 ? r * r : 1.0;
-}
-
 bool KinematicsConfig::is_valid(std::string* why) const {
     if (!joint.is_valid(why)) return false;
     if (min_features < 1) {

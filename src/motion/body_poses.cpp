@@ -236,6 +236,15 @@ int count_valid(const RigidTrajectory& traj) {
     return static_cast<int>(std::count(traj.valid.begin(), traj.valid.end(), true));
 }
 
+/// config with fit.inlier_threshold scaled to the depth noise of these features
+/// (BodyPosesConfig::noise_reference_depth).
+BodyPosesConfig at_depth_of(const FeatureTracks& tracks, const std::vector<int>& features,
+                            const BodyPosesConfig& config) {
+    BodyPosesConfig c = config;
+    c.fit.inlier_threshold *= depth_noise_scale(tracks, features, config.noise_reference_depth);
+    return c;
+}
+
 /// One body: the poses from its reference frame (track_from), and from its best-seen frame
 /// when that first reference loses the body.
 RigidTrajectory track_body(const FeatureTracks& tracks, const std::vector<int>& features,
@@ -301,6 +310,8 @@ bool BodyPosesConfig::is_valid(std::string* why) const {
     if (min_feature_frames < 1) return fail("min_feature_frames must be at least 1");
     if (min_reference_points < 1) return fail("min_reference_points must be at least 1");
     if (min_points < 3) return fail("min_points must be at least 3");
+    if (!(noise_reference_depth >= 0.0) || !std::isfinite(noise_reference_depth))
+        return fail("noise_reference_depth must be >= 0 [m] (0: fixed)");
     return true;
 }
 
@@ -322,7 +333,8 @@ BodyPosesResult estimate_body_poses(const FeatureTracks& tracks, const std::vect
     }
     for (int b = 0; b < num_bodies; ++b) {
         const auto& features = members[static_cast<size_t>(b)];
-        result.T_camera_body.push_back(track_body(tracks, features, config, b, result.warnings));
+        result.T_camera_body.push_back(track_body(
+            tracks, features, at_depth_of(tracks, features, config), b, result.warnings));
         result.num_features.push_back(static_cast<int>(features.size()));
         int valid = 0;
         for (bool v : result.T_camera_body.back().valid) valid += v ? 1 : 0;
@@ -372,15 +384,18 @@ double share_explained_by(const FeatureTracks& tracks, const std::vector<int>& l
         T_camera_other.num_frames() != tracks.num_frames())
         return -1.0;
     const Poses T_body_camera = inverse_poses(T_camera_other);
+    std::vector<int> members;
+    for (int f = 0; f < tracks.num_features(); ++f)
+        if (labels[static_cast<size_t>(f)] == b) members.push_back(f);
+    const BodyPosesConfig c = at_depth_of(tracks, members, config);  // the noise of b's features
     std::vector<int> seen, frames;
     int judged = 0, explained = 0;
-    for (int f = 0; f < tracks.num_features(); ++f) {
-        if (labels[static_cast<size_t>(f)] != b) continue;
+    for (int f : members) {
         seen.clear();
         for (int t = 0; t < tracks.num_frames(); ++t)
             if (tracks.at(f, t).has_point) seen.push_back(t);
         const double share =
-            explained_share(tracks, f, seen, T_camera_other, T_body_camera, config, frames);
+            explained_share(tracks, f, seen, T_camera_other, T_body_camera, c, frames);
         if (share < 0.0) continue;
         ++judged;
         explained += share >= min_share ? 1 : 0;
@@ -401,22 +416,36 @@ FeatureAssignment assign_features(const FeatureTracks& tracks, const std::vector
         if (traj.num_frames() != tracks.num_frames()) return out;
         T_body_camera.push_back(inverse_poses(traj));
     }
+    // Each body's features judged against its poses at the noise of their depth.
+    std::vector<std::vector<int>> members(T_camera_body.size());
+    for (int f = 0; f < tracks.num_features(); ++f) {
+        const int b = labels[static_cast<size_t>(f)];
+        if (b >= 0 && b < static_cast<int>(members.size()))
+            members[static_cast<size_t>(b)].push_back(f);
+    }
+    std::vector<BodyPosesConfig> at_depth;
+    for (const std::vector<int>& m : members) at_depth.push_back(at_depth_of(tracks, m, config));
     std::vector<int> seen, frames;
     const double need = config.min_feature_inlier_share;
     for (int f = 0; f < tracks.num_features(); ++f) {
         const int b = labels[static_cast<size_t>(f)];
         if (b < 0 || b >= static_cast<int>(T_camera_body.size())) continue;
+        const BodyPosesConfig& c = at_depth[static_cast<size_t>(b)];
         seen.clear();
         for (int t = 0; t < tracks.num_frames(); ++t)
             if (tracks.at(f, t).has_point) seen.push_back(t);
         const double own = explained_share(tracks, f, seen, T_camera_body[static_cast<size_t>(b)],
-                                           T_body_camera[static_cast<size_t>(b)], config, frames);
+                                           T_body_camera[static_cast<size_t>(b)], c, frames);
         if (own < 0.0) continue;  // too few frames to judge
         if (b != 0) {
             // Near a hinge a still feature keeps its distances to the door's features for a
             // while and joins their cluster; the door's pose fit then tilts the hinge through
             // it. Explained by the still background at least as well, it is background: the
             // simpler motion (Katz 2013 puts the still features in the background first).
+            // At the fixed threshold: the band along a hinge where the door's features move
+            // less than it grows with it, and at the PartNet box's 3 m the scaled one gave
+            // its lids' features near their hinges to the static body (a lid lost, one claimed
+            // 90 deg off; BENCHMARK.md).
             const double still = explained_share(tracks, f, seen, T_camera_body[0],
                                                  T_body_camera[0], config, frames);
             if (still >= need && still >= own) {

@@ -22,5 +22,28 @@ TEST(FeatureTracks, GrowingKeepsObservations) {
     EXPECT_FLOAT_EQ(tracks.colour(2).x(), 0.5f);
 }
 
+// depth_noise_scale against the formula by hand: the median of the depths where each feature is
+// first seen with a point (a later, nearer observation does not count), squared over the
+// reference beyond it, 1 within it, without depth, or with the reference off.
+TEST(FeatureTracks, DepthNoiseScaleIsTheSquaredMedianFirstDepthOverTheReference) {
+    FeatureTracks tracks(4, 3);
+    const auto put = [&](int f, int t, double z) {
+        TrackObservation& o = tracks.at(f, t);
+        o.seen = o.has_point = true;
+        o.point = Eigen::Vector3f(0.1f, -0.2f, static_cast<float>(z));
+    };
+    put(0, 0, 1.0);
+    put(1, 1, 3.0);
+    put(1, 2, 1.0);  // nearer later: the first point counts
+    put(2, 0, 4.0);
+    tracks.at(3, 1).seen = true;  // seen without depth: no first depth
+    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {0, 1, 2, 3}, 2.0), 1.5 * 1.5);
+    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {0, 1, 2}, 0.0), 1.0);
+    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {0, 1, 2}, 4.0), 1.0);
+    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {2}, 2.0), 4.0);
+    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {3}, 2.0), 1.0);
+    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {}, 2.0), 1.0);
+}
+
 }  // namespace
 }  // namespace articulate

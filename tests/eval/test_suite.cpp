@@ -153,10 +153,11 @@ TEST(Suite, BodySeenOnlyBetweenTheScoredFramesIsMatchedAndItsHingeScored) {
 // The PartNet box as the suite renders it, 3 m from the camera, where the Kinect's depth noise
 // is 2.4 times that at 2 m: its lids' circles held 66-79 % of their observations at the joint
 // fit's fixed 1.5 cm, under Katz's 80 %, and lids 2 and 4 were typed disconnected. With the
-// fit's noise scaled by the lid's depth (kinematics::KinematicsConfig::noise_reference_depth)
-// lids 2, 3 and 4 are hinges within 2 deg / 1 cm of the truth (measured 0.75 deg / 6.9 mm,
-// 0.27 deg / 3.4 mm, 0.19 deg / 2.7 mm). Lid 1 is left out: its features went to bodies
-// mixed with the other lids' (BENCHMARK.md).
+// fit's noise and the body poses' threshold scaled by the depth (KinematicsConfig and
+// BodyPosesConfig::noise_reference_depth) lids 2, 3 and 4 are hinges within 2 deg / 1 cm of
+// the truth (measured 0.52 deg / 3.3 mm, 0.33 deg / 4.6 mm, 0.70 deg / 6.8 mm). Lid 1 is left
+// out: its features went to bodies mixed with the other lids' and its joint is missing
+// (BENCHMARK.md).
 TEST(Suite, FarLidsAreHingesWithTheNoiseOfTheirDepth) {
     ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Box/100154/mobility.urdf");
     const CaseResult r = run_partnet_case("Box/100154");

@@ -199,7 +199,11 @@ TEST(KinematicStructure, FarHingeIsFoundWithTheNoiseOfItsDepth) {
         measure_with_kinect(s, rng, shift);
         for (int& l : s.labels)
             if (l >= 2) l = -1;  // the static body and the door
-        const auto poses = motion::estimate_body_poses(s.tracks, s.labels, 2, {});
+        // The poses at their fixed threshold, so that the joint fit's noise alone differs
+        // (scaled as well, they alone lift the circles' share over 80 %).
+        motion::BodyPosesConfig fixed_poses;
+        fixed_poses.noise_reference_depth = 0.0;
+        const auto poses = motion::estimate_body_poses(s.tracks, s.labels, 2, fixed_poses);
         KinematicsConfig fixed;
         fixed.noise_reference_depth = 0.0;
         const KinematicsResult before =
@@ -238,29 +242,6 @@ TEST(KinematicStructure, FarHingeIsFoundWithTheNoiseOfItsDepth) {
     EXPECT_LT(median(last_values), 2.0);
     std::cout << "door at 3 m, medians over 8 seeds: " << median(angles) << " deg, "
               << median(offsets) << " m, last value " << median(last_values) << " deg off\n";
-}
-
-// depth_noise_scale against the formula by hand: the median of the depths where each feature is
-// first seen with a point (a later, nearer observation does not count), squared over the
-// reference beyond it, 1 within it, without depth, or with the reference off.
-TEST(KinematicStructure, DepthNoiseScaleIsTheSquaredMedianFirstDepthOverTheReference) {
-    FeatureTracks tracks(4, 3);
-    const auto put = [&](int f, int t, double z) {
-        TrackObservation& o = tracks.at(f, t);
-        o.seen = o.has_point = true;
-        o.point = Eigen::Vector3f(0.1f, -0.2f, static_cast<float>(z));
-    };
-    put(0, 0, 1.0);
-    put(1, 1, 3.0);
-    put(1, 2, 1.0);  // nearer later: the first point counts
-    put(2, 0, 4.0);
-    tracks.at(3, 1).seen = true;  // seen without depth: no first depth
-    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {0, 1, 2, 3}, 2.0), 1.5 * 1.5);
-    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {0, 1, 2}, 0.0), 1.0);
-    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {0, 1, 2}, 4.0), 1.0);
-    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {2}, 2.0), 4.0);
-    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {3}, 2.0), 1.0);
-    EXPECT_DOUBLE_EQ(depth_noise_scale(tracks, {}, 2.0), 1.0);
 }
 
 TEST(KinematicStructure, NegativeNoiseReferenceDepthIsRejected) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 
+#include "../kinematics/synthetic.hpp"
 #include "articulate/motion/body_poses.hpp"
 
 namespace articulate::motion {
@@ -361,6 +362,49 @@ TEST(BodyPoses, AssignmentGivesStillFeaturesBackAndDropsSlidingOnes) {
     const FeatureAssignment kept = assign_features(s.tracks, s.labels, poses.T_camera_body, off);
     EXPECT_EQ(kept.labels, s.labels);
     EXPECT_EQ(kept.num_to_static + kept.num_dropped, 0);
+}
+
+// BodyPosesConfig::noise_reference_depth: the scene moved 1.3 m away (to about 3.1 m) and
+// measured as a Kinect would (test::kinect_measure: 2.8 cm depth steps there). Every feature
+// truly moves with its body, the oracle: at the fixed 2 cm the check against the poses leaves
+// out about half of them for the noise alone (77 of 164 kept over four noise seeds); with the
+// threshold scaled by the depth it keeps them (164).
+TEST(BodyPoses, FarFeaturesAreJudgedAtTheNoiseOfTheirDepth) {
+    int kept_fixed = 0, kept_scaled = 0, judged = 0;
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+        Scene s = make_scene(30);
+        std::mt19937 rng(seed);
+        for (int f = 0; f < s.tracks.num_features(); ++f)
+            for (int t = 0; t < s.tracks.num_frames(); ++t) {
+                TrackObservation& o = s.tracks.at(f, t);
+                if (!o.has_point) continue;
+                const Eigen::Vector3d p = o.point.cast<double>() + Eigen::Vector3d(0, 0, 1.3);
+                o.point = test::kinect_measure(p, rng).cast<float>();
+            }
+        BodyPosesConfig fixed;
+        fixed.noise_reference_depth = 0.0;
+        const BodyPosesConfig scaled;
+        for (const BodyPosesConfig* c : {static_cast<const BodyPosesConfig*>(&fixed), &scaled}) {
+            const BodyPosesResult poses = estimate_body_poses(s.tracks, s.labels, 2, *c);
+            const FeatureAssignment a =
+                assign_features(s.tracks, s.labels, poses.T_camera_body, *c);
+            int kept = 0;
+            for (size_t f = 0; f < a.labels.size(); ++f)
+                kept += s.labels[f] >= 0 && a.labels[f] == s.labels[f] ? 1 : 0;
+            (c == &fixed ? kept_fixed : kept_scaled) += kept;
+        }
+        for (int l : s.labels) judged += l >= 0 ? 1 : 0;
+    }
+    std::cout << "features kept on their body at 3.1 m: fixed " << kept_fixed << ", scaled "
+              << kept_scaled << " of " << judged << "\n";
+    EXPECT_LT(kept_fixed, 0.7 * judged);
+    EXPECT_GT(kept_scaled, 0.95 * judged);
+
+    BodyPosesConfig bad;
+    bad.noise_reference_depth = -1.0;
+    std::string why;
+    EXPECT_FALSE(bad.is_valid(&why));
+    EXPECT_NE(why.find("noise_reference_depth"), std::string::npos) << why;
 }
 
 // The exact labels are the oracle: features 30-39 move with body 1 but are labelled body 2 (a

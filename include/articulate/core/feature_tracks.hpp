@@ -50,4 +50,16 @@ private:
     std::vector<Eigen::Vector3f> colour_;
 };
 
+/// [m] The reference depth of the noise models that depth_noise_scale scales: Kinect depth
+/// noise at 2 m (1.2 cm disparity steps), which the stages' fixed thresholds were set for.
+inline constexpr double kNoiseReferenceDepth = 2.0;
+
+/// The factor by which the depth noise of the features' 3-D points exceeds that at
+/// `reference_depth` [m]: (z / reference_depth)^2 for z, the median depth (camera z) of the
+/// features where each is first seen with a point, beyond it, as Kinect depth noise grows with
+/// the square of the depth (Khoshelham, Elberink 2012); 1 at or within it, when no feature has
+/// a point, or for reference_depth <= 0 (fixed noise).
+double depth_noise_scale(const FeatureTracks& tracks, const std::vector<int>& features,
+                         double reference_depth);
+
 }  // namespace articulate

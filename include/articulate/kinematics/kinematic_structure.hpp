@@ -54,7 +54,7 @@ struct KinematicsConfig {
     /// 3 m had a third of its observations off their circles by noise alone, under Katz's 80 %
     /// fitness. Nearer children keep the fixed values: tracking errors do not shrink with depth.
     /// 0: fixed at every depth.
-    double noise_reference_depth = 2.0;
+    double noise_reference_depth = kNoiseReferenceDepth;
 
     bool is_valid(std::string* why = nullptr) const;
 };
@@ -66,13 +66,6 @@ struct KinematicsResult {
     std::vector<std::pair<int, int>> pair_ids;  ///< (parent, child) of pairs[i]
     std::string message;
 };
-
-/// The factor by which the noise of a body's features exceeds that at `reference_depth` [m]:
-/// (z / reference_depth)^2 for z, the median depth (camera z) of the features where each is
-/// first seen, beyond it, as Kinect depth noise grows (Khoshelham, Elberink 2012); 1 at or
-/// within it, with no feature seen with depth, or for reference_depth <= 0 (fixed noise).
-double depth_noise_scale(const FeatureTracks& tracks, const std::vector<int>& features,
-                         double reference_depth);
 
 /// labels[f] = body of feature f (0 static, -1 unassigned); T_camera_body[b] from
 /// motion::estimate_body_poses. Joint values come from the relative poses T_parent_child(t).

@@ -52,6 +52,15 @@ struct BodyPosesConfig {
     double min_feature_inlier_share = 0.8;
     /// assign_features leaves features with fewer frames than this as they are.
     int min_feature_frames = 5;
+    /// [m] fit.inlier_threshold (2 cm, set by the Kinect's depth steps at 2 m) holds for a body
+    /// up to this depth; for one farther away (the median depth of its features where first
+    /// seen) it is scaled by depth_noise_scale, the depth noise growing as z^2, in the body's
+    /// pose fits, in assign_features' check against the body's own poses and in
+    /// share_explained_by (as the joint fit's noise, kinematics::KinematicsConfig::
+    /// noise_reference_depth); assign_features' test of whether the static body explains a
+    /// moving body's feature as well keeps the fixed threshold. With the scaled threshold the
+    /// PartNet suite's adjusted Rand index went 0.47 -> 0.60 (BENCHMARK.md). 0: fixed.
+    double noise_reference_depth = kNoiseReferenceDepth;
     bool is_valid(std::string* why = nullptr) const;
 };
 
