@@ -49,7 +49,8 @@ struct RunOptions {
     std::optional<int> max_joint_check_passes;
     std::optional<double> min_piece_explained_share;
     bool no_free_motion_test = false;
-    std::optional<double> noise_reference_depth;  ///< [m] depth-scaled joint-fit noise (0: fixed)
+    /// [m] the joint fit's noise and the poses' threshold scale with depth beyond it (0: fixed)
+    std::optional<double> noise_reference_depth;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;
     PipelineTuning tuning;

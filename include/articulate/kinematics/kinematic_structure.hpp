@@ -46,14 +46,15 @@ struct KinematicsConfig {
     /// hangs from its base, pushed and turned on the table, not from the table).
     std::vector<std::pair<int, int>> free_pairs;
     /// [m] The joint fit's noise_sigma and inlier_threshold (JointFitConfig, 5 mm and 1.5 cm:
-    /// 3 sigma of Kinect depth noise at 1.5-2 m) hold for a child body up to this depth. Beyond
-    /// it both are scaled by (z / noise_reference_depth)^2, z the median depth of the child's
-    /// features where first seen in the camera frame, as Kinect depth noise grows with the
-    /// square of the depth (Khoshelham, Elberink 2012; the clustering's epsilon scales alike,
-    /// segmentation::GreedyConfig::epsilon_reference_depth). With the fixed threshold a lid at
-    /// 3 m had a third of its observations off their circles by noise alone, under Katz's 80 %
-    /// fitness. Nearer children keep the fixed values: tracking errors do not shrink with depth.
-    /// 0: fixed at every depth.
+    /// 3 sigma of Kinect depth noise at 1.5-2 m) and its free_motion_min_sigma hold for a child
+    /// body up to this depth. Beyond it all three are scaled by (z / noise_reference_depth)^2
+    /// (depth_noise_scale), z the median depth of the child's features where first seen in the
+    /// camera frame, as Kinect depth noise grows with the square of the depth (Khoshelham,
+    /// Elberink 2012; the clustering's epsilon scales alike, segmentation::GreedyConfig::
+    /// epsilon_reference_depth; the body poses' threshold too, motion::BodyPosesConfig::
+    /// noise_reference_depth). With the fixed threshold a lid at 3 m had a third of its
+    /// observations off their circles by noise alone, under Katz's 80 % fitness. Nearer
+    /// children keep the fixed values: tracking errors do not shrink with depth. 0: fixed.
     double noise_reference_depth = kNoiseReferenceDepth;
 
     bool is_valid(std::string* why = nullptr) const;
