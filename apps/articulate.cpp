@@ -58,6 +58,12 @@ void add_pipeline_tuning(CLI::App* cmd, PipelineTuning& tuning, const std::strin
                         "median residual (and two depth steps) rather than on all within 2 cm: a "
                         "feature whose depth comes from the surface behind an edge does not tilt "
                         "it (default 3, measured best, BENCHMARK.md; 0: Katz 2013's fit on all)");
+    cmd->add_option("--noise-reference-depth", tuning.noise_reference_depth,
+                    prefix +
+                        "the joint fit's noise (5 mm, 1.5 cm inlier threshold) and the body "
+                        "poses' inlier threshold (2 cm) hold up to this depth [m]; a body "
+                        "farther away has them scaled with depth^2, as Kinect depth noise "
+                        "(default 2; 0: fixed)");
 }
 
 /// --colour-topic / --depth-topic: a ROS bag's topics instead of the ones the reader chooses.
@@ -138,10 +144,6 @@ void add_run(CLI::App& app, Action& action) {
                   "keep a revolute joint to the static body even when free motion (the "
                   "hinge's poses with a slow drift) explains the child better: a body pushed "
                   "and turned on the table");
-    cmd->add_option("--noise-reference-depth", opts->noise_reference_depth,
-                    "the joint fit's noise (5 mm, 1.5 cm inlier threshold) and the body poses' "
-                    "inlier threshold (2 cm) hold up to this depth [m]; a body farther away has "
-                    "them scaled with depth^2, as Kinect depth noise (default 2; 0: fixed)");
     cmd->add_option("--keyframe-interval", opts->keyframe_interval,
                     "SIFT keyframe every n frames (default 10)");
     cmd->add_option("--min-cluster-size", opts->min_cluster_size,

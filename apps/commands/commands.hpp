@@ -26,6 +26,8 @@ struct PipelineTuning {
     std::optional<double> max_piece_rotation;    ///< [rad] a piece's joint turns at most this
     /// body poses' refit on the residuals within this many times their median (0: off)
     std::optional<double> refit_residual_factor;
+    /// [m] the joint fit's noise and the poses' threshold scale with depth beyond it (0: fixed)
+    std::optional<double> noise_reference_depth;
 };
 
 struct RunOptions {
@@ -49,8 +51,6 @@ struct RunOptions {
     std::optional<int> max_joint_check_passes;
     std::optional<double> min_piece_explained_share;
     bool no_free_motion_test = false;
-    /// [m] the joint fit's noise and the poses' threshold scale with depth beyond it (0: fixed)
-    std::optional<double> noise_reference_depth;
     std::optional<int> keyframe_interval;
     std::optional<int> min_cluster_size;
     PipelineTuning tuning;

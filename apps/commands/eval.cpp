@@ -146,6 +146,8 @@ int run_named_suite(const EvalOptions& o) {
     if (o.tuning.max_piece_rotation) json["max_piece_rotation"] = *o.tuning.max_piece_rotation;
     if (o.tuning.refit_residual_factor)
         json["refit_residual_factor"] = *o.tuning.refit_residual_factor;
+    if (o.tuning.noise_reference_depth)
+        json["noise_reference_depth"] = *o.tuning.noise_reference_depth;
     write_outputs(o, markdown, json);
     std::cerr << "[eval] " << result.cases.size() << " cases, " << result.failures
               << " could not run, " << result.seconds << " s\n";

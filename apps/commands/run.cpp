@@ -52,9 +52,6 @@ pipeline::Katz2013Config make_config(const RunOptions& o) {
     if (o.max_joint_check_passes) c.max_joint_check_passes = *o.max_joint_check_passes;
     if (o.min_piece_explained_share) c.min_piece_explained_share = *o.min_piece_explained_share;
     if (o.no_free_motion_test) c.kinematics.joint.test_free_motion = false;
-    if (o.noise_reference_depth)
-        c.kinematics.noise_reference_depth = c.motion.noise_reference_depth =
-            *o.noise_reference_depth;
     if (o.keyframe_interval) c.sift.keyframe_interval = *o.keyframe_interval;
     if (o.min_cluster_size) c.segmentation.min_cluster_size = *o.min_cluster_size;
     apply_tuning(o.tuning, c);

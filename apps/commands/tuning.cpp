@@ -11,6 +11,9 @@ void apply_tuning(const PipelineTuning& t, pipeline::Katz2013Config& c) {
     if (t.motion_boost) c.klt.motion_boost = c.sift.klt.motion_boost = *t.motion_boost;
     if (t.max_piece_rotation) c.max_piece_rotation = *t.max_piece_rotation;
     if (t.refit_residual_factor) c.motion.fit.refit_residual_factor = *t.refit_residual_factor;
+    if (t.noise_reference_depth)
+        c.kinematics.noise_reference_depth = c.motion.noise_reference_depth =
+            *t.noise_reference_depth;
 }
 
 std::string describe_tuning(const PipelineTuning& t) {
@@ -23,6 +26,7 @@ std::string describe_tuning(const PipelineTuning& t) {
     if (t.motion_boost) add("--motion-boost", *t.motion_boost);
     if (t.max_piece_rotation) add("--max-piece-rotation", *t.max_piece_rotation);
     if (t.refit_residual_factor) add("--refit-residual-factor", *t.refit_residual_factor);
+    if (t.noise_reference_depth) add("--noise-reference-depth", *t.noise_reference_depth);
     return s.str();
 }
 

@@ -228,14 +228,15 @@ TEST(CliEval, SuiteWithAnotherClusterShareSaysSo) {
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_EQ(r.out.rfind("Pipeline with --min-cluster-fraction 0.01\n", 0), 0u) << r.out;
     EXPECT_EQ(nlohmann::json::parse(test::read_text(dir / "s.json"))["min_cluster_fraction"], 0.01);
-    const auto three = test::run_cli(
-        {"eval", "--suite", "logs", "--data", (dir / "none").string(), "--min-cluster-fraction",
-         "0.01", "--klt-window", "11", "--motion-boost", "1", "--max-piece-rotation", "100",
-         "--refit-residual-factor", "2", "--json", (dir / "t.json").string()});
+    const auto three =
+        test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
+                       "--min-cluster-fraction", "0.01", "--klt-window", "11", "--motion-boost",
+                       "1", "--max-piece-rotation", "100", "--refit-residual-factor", "2",
+                       "--noise-reference-depth", "0", "--json", (dir / "t.json").string()});
     EXPECT_EQ(three.exit_code, 1) << three.err;
     EXPECT_EQ(three.out.rfind("Pipeline with --min-cluster-fraction 0.01 --klt-window 11 "
                               "--motion-boost 1 --max-piece-rotation 100 "
-                              "--refit-residual-factor 2\n",
+                              "--refit-residual-factor 2 --noise-reference-depth 0\n",
                               0),
               0u)
         << three.out;
@@ -244,6 +245,7 @@ TEST(CliEval, SuiteWithAnotherClusterShareSaysSo) {
     EXPECT_EQ(t["motion_boost"], 1.0);
     EXPECT_EQ(t["max_piece_rotation"], 100.0);
     EXPECT_EQ(t["refit_residual_factor"], 2.0);
+    EXPECT_EQ(t["noise_reference_depth"], 0.0);
     const auto bad = test::run_cli({"eval", "--suite", "logs", "--data", (dir / "none").string(),
                                     "--motion-boost", "0.5", "--json", (dir / "b.json").string()});
     EXPECT_EQ(bad.exit_code, 2);
