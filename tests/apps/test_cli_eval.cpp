@@ -54,22 +54,41 @@ TEST(CliEval, ModelAgainstGroundTruthFilesPrintsAndWritesJson) {
     EXPECT_EQ(j["matching"], "trajectory");
 }
 
-TEST(CliEval, RunFolderAgainstSequenceFolderScoresTheSegmentation) {
-    test::TempDir dir;
-    const fs::path run = dir / "run", seq = dir / "seq";
-    fs::create_directories(run);
-    fs::create_directories(seq / "labels");
-    io::write_model_json(run / "model.json", drawer_model(0.01));
-    io::write_model_json(seq / "ground_truth.json", drawer_model(0.01));
-    // Label images: the drawer covers x in [20, 39]; features: 4 on it, 4 on the background,
-    // one background feature wrongly given to the drawer.
-    for (int t = 0; t < 4; ++t) {
-        cv::Mat labels = cv::Mat::zeros(40, 60, CV_16UC1);
-        labels(cv::Rect(20, 10, 20, 20)).setTo(1);
+/// A run folder and a sequence folder (in `dir`) holding the drawer model as the estimate and
+/// as the truth, and the sequence's labels/ folder, empty.
+struct RunAndSequence {
+    fs::path run, seq;
+    fs::path label_file(int t) const {
         char name[32];
         std::snprintf(name, sizeof name, "%06d.png", t);
-        ASSERT_TRUE(cv::imwrite((seq / "labels" / name).string(), labels));
+        return seq / "labels" / name;
     }
+};
+
+RunAndSequence make_run_and_sequence(const fs::path& dir) {
+    RunAndSequence rs{dir / "run", dir / "seq"};
+    fs::create_directories(rs.run);
+    fs::create_directories(rs.seq / "labels");
+    io::write_model_json(rs.run / "model.json", drawer_model(0.01));
+    io::write_model_json(rs.seq / "ground_truth.json", drawer_model(0.01));
+    return rs;
+}
+
+/// A 60 x 40 label image: the drawer (1) covers x in [20, 39], y in [10, 29].
+cv::Mat drawer_labels() {
+    cv::Mat labels = cv::Mat::zeros(40, 60, CV_16UC1);
+    labels(cv::Rect(20, 10, 20, 20)).setTo(1);
+    return labels;
+}
+
+TEST(CliEval, RunFolderAgainstSequenceFolderScoresTheSegmentation) {
+    test::TempDir dir;
+    const RunAndSequence rs = make_run_and_sequence(dir.path());
+    const fs::path &run = rs.run, &seq = rs.seq;
+    // Label images: the drawer covers x in [20, 39]; features: 4 on it, 4 on the background,
+    // one background feature wrongly given to the drawer.
+    for (int t = 0; t < 4; ++t)
+        ASSERT_TRUE(cv::imwrite(rs.label_file(t).string(), drawer_labels()));
     const std::vector<Eigen::Vector2f> px{{20, 10}, {39, 10}, {39, 29}, {20, 29}, {2, 2},
                                           {50, 35}, {5, 30},  {55, 5},  {45, 20}};
     std::vector<int> est{1, 1, 1, 1, 0, 0, 0, 0, 1};
@@ -140,18 +159,10 @@ TEST(CliEval, BadInputExitsTwoAndNamesTheFile) {
 // named by folder and frame (or file), and nothing is written.
 TEST(CliEval, TruncatedOrEmptyLabelImagesExitTwoAndWriteNothing) {
     test::TempDir dir;
-    const fs::path run = dir / "run", seq = dir / "seq";
-    fs::create_directories(run);
-    fs::create_directories(seq / "labels");
-    io::write_model_json(run / "model.json", drawer_model(0.01));
-    io::write_model_json(seq / "ground_truth.json", drawer_model(0.01));
-    const auto label_file = [&](int t) {
-        char name[32];
-        std::snprintf(name, sizeof name, "%06d.png", t);
-        return seq / "labels" / name;
-    };
-    cv::Mat labels = cv::Mat::zeros(40, 60, CV_16UC1);
-    labels(cv::Rect(20, 10, 20, 20)).setTo(1);
+    const RunAndSequence rs = make_run_and_sequence(dir.path());
+    const fs::path &run = rs.run, &seq = rs.seq;
+    const auto label_file = [&](int t) { return rs.label_file(t); };
+    const cv::Mat labels = drawer_labels();
     ASSERT_TRUE(cv::imwrite(label_file(0).string(), labels));
     ASSERT_TRUE(cv::imwrite(label_file(1).string(), labels));
     // Feature 0 on the drawer from frame 0; feature 1, kept on it, seen only from frame 3.
