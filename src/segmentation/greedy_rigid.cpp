@@ -8,6 +8,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "articulate/segmentation/greedy_pairwise_ranges.hpp"
 
@@ -192,6 +193,21 @@ std::vector<int> grow_cluster(const PairwiseRanges& R, const std::vector<int>& s
     return members;
 }
 
+/// Of the cross pairs of a and b seen together in min_covisible frames or more: how many, and
+/// how many of those have a range below `bound`.
+std::pair<size_t, size_t> cross_pairs_below(const PairwiseRanges& R, const std::vector<int>& a,
+                                            const std::vector<int>& b, int min_covisible,
+                                            float bound) {
+    size_t seen = 0, below = 0;
+    for (int i : a)
+        for (int j : b)
+            if (R.covisible_at(i, j) >= min_covisible) {
+                ++seen;
+                below += R.range_at(i, j) < bound ? 1 : 0;
+            }
+    return {seen, below};
+}
+
 /// Median of the distance ranges between the members of a and b over pairs seen together, if it
 /// is below `bound`; infinity when it is not or when no pair was seen. The median (element
 /// size / 2 of the sorted ranges) is below the bound exactly when more than size / 2 ranges
@@ -201,13 +217,7 @@ float median_cross_range_below(const PairwiseRanges& R, const std::vector<int>& 
                                const std::vector<int>& b, int min_covisible, float bound,
                                std::vector<float>& buffer) {
     const float inf = std::numeric_limits<float>::infinity();
-    size_t seen = 0, below = 0;
-    for (int i : a)
-        for (int j : b)
-            if (R.covisible_at(i, j) >= min_covisible) {
-                ++seen;
-                below += R.range_at(i, j) < bound ? 1 : 0;
-            }
+    const auto [seen, below] = cross_pairs_below(R, a, b, min_covisible, bound);
     if (seen == 0 || below <= seen / 2) return inf;
     buffer.clear();
     for (int i : a)
@@ -218,12 +228,41 @@ float median_cross_range_below(const PairwiseRanges& R, const std::vector<int>& 
     return *mid;
 }
 
+/// Whether clusters a and b move apart: their median cross range, over the pairs seen
+/// together, is epsilon or more; false when no pair was seen together.
+bool move_apart(const PairwiseRanges& R, const std::vector<int>& a, const std::vector<int>& b,
+                int min_covisible, float epsilon) {
+    const auto [seen, below] = cross_pairs_below(R, a, b, min_covisible, epsilon);
+    return seen > 0 && below <= seen / 2;
+}
+
 /// Merges each cluster, smallest first, into the larger cluster it moves with as a whole
 /// (median cross range below epsilon). The background (index 0 when fixed) never moves.
+/// Nor into one holding a cluster of the greedy pass that it moves apart from: a group seen
+/// only while two bodies moved as one (a fridge's two doors on one hinge line, turned one
+/// after the other and then together) moves with both, and through it the two became one.
 int merge_clusters(const PairwiseRanges& R, std::vector<std::vector<int>>& clusters,
                    bool fixed_background, const GreedyConfig& cfg) {
     int merged = 0;
     std::vector<float> buffer;
+    const float eps = static_cast<float>(cfg.epsilon_motion);
+    // The clusters of the greedy pass each cluster is made of.
+    std::vector<std::vector<size_t>> parts(clusters.size());
+    const std::vector<std::vector<int>> greedy = clusters;
+    for (size_t c = 0; c < clusters.size(); ++c) parts[c] = {c};
+    // Only clusters of min_cluster_size or more: a cluster of one or two features moves apart
+    // from another of a few by the noise alone.
+    const auto compatible = [&](size_t a, size_t b) {
+        const auto trusted = [&](size_t p) {
+            return static_cast<int>(greedy[p].size()) >= cfg.min_cluster_size;
+        };
+        for (size_t pa : parts[a])
+            for (size_t pb : parts[b])
+                if (trusted(pa) && trusted(pb) &&
+                    move_apart(R, greedy[pa], greedy[pb], cfg.min_covisible_frames, eps))
+                    return false;
+        return true;
+    };
     for (;;) {
         std::vector<size_t> order(clusters.size());
         std::iota(order.begin(), order.end(), size_t{0});
@@ -235,20 +274,22 @@ int merge_clusters(const PairwiseRanges& R, std::vector<std::vector<int>>& clust
             const size_t a = order[oi];
             if (fixed_background && a == 0) continue;
             size_t best = a;
-            float best_range = static_cast<float>(cfg.epsilon_motion);
+            float best_range = eps;
             for (size_t b = 0; b < clusters.size(); ++b) {
                 if (b == a || clusters[b].size() < clusters[a].size()) continue;
                 const float r = median_cross_range_below(R, clusters[a], clusters[b],
                                                          cfg.min_covisible_frames, best_range,
                                                          buffer);
-                if (r < best_range) {
+                if (r < best_range && compatible(a, b)) {
                     best_range = r;
                     best = b;
                 }
             }
             if (best == a) continue;
             clusters[best].insert(clusters[best].end(), clusters[a].begin(), clusters[a].end());
+            parts[best].insert(parts[best].end(), parts[a].begin(), parts[a].end());
             clusters.erase(clusters.begin() + static_cast<long>(a));
+            parts.erase(parts.begin() + static_cast<long>(a));
             ++merged;
             changed = true;
         }

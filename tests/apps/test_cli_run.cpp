@@ -208,9 +208,11 @@ TEST(CliRun, DoorHingeWithinOneCentimetreAndItsAngleTracked) {
 // that slid as it turned edge-on form a cluster of their own, 3 bodies instead of 2); the
 // door's poses explain most of the piece's features (Katz2013Config::min_piece_explained_share)
 // and it is merged back; with the merge off (--min-piece-explained-share 0, the oracle that this
-// test can fail) the piece stays a body. The default 9 px window does not split it. The 21 px
-// runs keep the cluster limits of their time (2 % of the features, at least 5): under the
-// defaults (1 %, at least 8) the 21 px tracks leave two more pieces of slid features as bodies.
+// test can fail) the piece stays a body (5 bodies: the clustering's merge keeps two more
+// pieces apart, as each moves apart from a cluster the door holds). The default 9 px
+// window does not split it. The 21 px runs keep the cluster limits of their time (2 % of the
+// features, at least 5): under the defaults (1 %, at least 8) the 21 px tracks leave two more
+// pieces of slid features as bodies.
 TEST(CliRun, DoorIsOneBody) {
     Scene& door = simulated("door");
     const DefaultRun& r = default_run(door);
@@ -222,10 +224,12 @@ TEST(CliRun, DoorIsOneBody) {
                                 "0", "--klt-window", "21", "--min-piece-explained-share", share,
                                 "--min-cluster-fraction", "0.02", "--min-cluster-size", "5"});
         ASSERT_EQ(c.exit_code, 0) << c.err;
-        EXPECT_EQ(io::read_model_json(out / "model.json").bodies.size(),
-                  std::string(share) == "0" ? 3u : 2u)
-            << share << "\n"
-            << c.out;
+        const size_t bodies = io::read_model_json(out / "model.json").bodies.size();
+        if (std::string(share) == "0") {
+            EXPECT_GT(bodies, 2u) << c.out;
+        } else {
+            EXPECT_EQ(bodies, 2u) << c.out;
+        }
     }
 }
 

@@ -126,6 +126,24 @@ CaseResult run_partnet_case(const std::string& scene) {
     return run_case(*it, options);
 }
 
+// Expects each true joint to a child of index first_child or more to be estimated revolute
+// within 2 deg / 1 cm (the axis target of Katz 2013's pipeline); returns how many were scored.
+int expect_hinges_within_target(const ModelEvaluation& e, int first_child, const char* part) {
+    int scored = 0;
+    for (const JointScore& j : e.joints) {
+        if (j.true_child < first_child) continue;
+        ++scored;
+        if (!j.estimated_type) {
+            ADD_FAILURE() << part << " " << j.true_child << " missing";
+            continue;
+        }
+        EXPECT_EQ(*j.estimated_type, JointType::Revolute) << part << " " << j.true_child;
+        EXPECT_LT(j.axis_angle_deg, 2.0) << part << " " << j.true_child;
+        EXPECT_LT(j.axis_position_m, 0.01) << part << " " << j.true_child;
+    }
+    return scored;
+}
+
 // The PartNet microwave as the suite renders it (45 frames per segment): its turntable turns
 // behind the closed door in the second segment and is seen only in the third, while the door
 // is open, so none of the three frames whose masks are scored (0, 67, 134) sees it. Its
@@ -163,16 +181,21 @@ TEST(Suite, FarLidsAreHingesWithTheNoiseOfTheirDepth) {
     const CaseResult r = run_partnet_case("Box/100154");
     ASSERT_TRUE(r.ok) << r.message;
     ASSERT_TRUE(r.evaluation.has_value());
-    int scored = 0;
-    for (const JointScore& j : r.evaluation->joints) {
-        if (j.true_child < 2) continue;
-        ++scored;
-        ASSERT_TRUE(j.estimated_type.has_value()) << "lid " << j.true_child << " missing";
-        EXPECT_EQ(*j.estimated_type, JointType::Revolute) << "lid " << j.true_child;
-        EXPECT_LT(j.axis_angle_deg, 2.0) << "lid " << j.true_child;
-        EXPECT_LT(j.axis_position_m, 0.01) << "lid " << j.true_child;
-    }
-    EXPECT_EQ(scored, 3);
+    EXPECT_EQ(expect_hinges_within_target(*r.evaluation, 2, "lid"), 3);
+}
+
+// The PartNet fridge as the suite renders it: its two doors hang on one hinge line and turn
+// one after the other (frames 0-44, 45-89), then together (90-134). Features seen only in the
+// last segment move with both doors, and the merge of clusters made them one body (the upper
+// door's joint missing, the one body's pixels 39 % precise) until a cluster is no longer merged
+// into one holding a cluster of the greedy pass it moves apart from. Measured: the doors'
+// hinges within 0.14 deg / 9.1 mm and 0.69 deg / 2.3 mm of the truth.
+TEST(Suite, CoaxialDoorsTurnedOneAfterTheOtherAreTwoHinges) {
+    ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Fridge/12036/mobility.urdf");
+    const CaseResult r = run_partnet_case("Fridge/12036");
+    ASSERT_TRUE(r.ok) << r.message;
+    ASSERT_TRUE(r.evaluation.has_value());
+    EXPECT_EQ(expect_hinges_within_target(*r.evaluation, 1, "door"), 2);
 }
 
 }  // namespace

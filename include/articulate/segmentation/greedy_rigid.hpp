@@ -60,6 +60,10 @@ struct GreedyConfig {
     /// After the greedy pass, a cluster joins a larger one when the median distance range
     /// over their cross pairs is below epsilon_motion: features whose tracks slipped for part
     /// of the sequence split off as small groups that still move with their body as a whole.
+    /// Not when a cluster of the greedy pass in the one (of min_cluster_size features or more)
+    /// moves apart from such a cluster in the other (median cross range at epsilon or more):
+    /// two bodies seen moving apart stay two, though a group seen only while they moved as one
+    /// is rigid with both.
     bool merge_clusters = true;
 
     bool is_valid(std::string* why = nullptr) const;
