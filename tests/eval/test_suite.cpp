@@ -185,11 +185,12 @@ TEST(Suite, FarLidsAreHingesWithTheNoiseOfTheirDepth) {
 }
 
 // The PartNet fridge as the suite renders it: its two doors hang on one hinge line and turn
-// one after the other (frames 0-44, 45-89), then together (90-134). Features seen only in the
-// last segment move with both doors, and the merge of clusters made them one body (the upper
-// door's joint missing, the one body's pixels 39 % precise) until a cluster is no longer merged
-// into one holding a cluster of the greedy pass it moves apart from. Measured: the doors'
-// hinges within 0.14 deg / 9.1 mm and 0.69 deg / 2.3 mm of the truth.
+// one after the other (the lower in frames 0-44, the upper in 45-89), then together (90-134).
+// Features seen only in the last segment move with both doors, and the merge of clusters made
+// them one body (the lower door's joint missing, the one body's pixels 39 % precise) until a
+// cluster is no longer merged into one holding a cluster of the greedy pass it moves apart
+// from. Measured: the lower door's hinge within 0.14 deg / 9.1 mm of the truth, the upper's
+// within 0.69 deg / 2.3 mm.
 TEST(Suite, CoaxialDoorsTurnedOneAfterTheOtherAreTwoHinges) {
     ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Fridge/12036/mobility.urdf");
     const CaseResult r = run_partnet_case("Fridge/12036");
