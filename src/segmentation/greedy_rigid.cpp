@@ -250,17 +250,23 @@ int merge_clusters(const PairwiseRanges& R, std::vector<std::vector<int>>& clust
     std::vector<std::vector<size_t>> parts(clusters.size());
     const std::vector<std::vector<int>> greedy = clusters;
     for (size_t c = 0; c < clusters.size(); ++c) parts[c] = {c};
-    // Only clusters of min_cluster_size or more: a cluster of one or two features moves apart
-    // from another of a few by the noise alone.
+    // Whether two of them move apart, decided once per pair (-1: not yet): the loop below starts
+    // over after every merge and asks again. Only clusters of min_cluster_size or more count: a
+    // cluster of one or two features moves apart from another of a few by the noise alone.
+    const size_t num_greedy = greedy.size();
+    std::vector<signed char> apart(num_greedy * num_greedy, -1);
+    const auto parts_apart = [&](size_t pa, size_t pb) {
+        signed char& known = apart[pa * num_greedy + pb];
+        if (known < 0)
+            known = static_cast<int>(greedy[pa].size()) >= cfg.min_cluster_size &&
+                    static_cast<int>(greedy[pb].size()) >= cfg.min_cluster_size &&
+                    move_apart(R, greedy[pa], greedy[pb], cfg.min_covisible_frames, eps);
+        return known == 1;
+    };
     const auto compatible = [&](size_t a, size_t b) {
-        const auto trusted = [&](size_t p) {
-            return static_cast<int>(greedy[p].size()) >= cfg.min_cluster_size;
-        };
         for (size_t pa : parts[a])
             for (size_t pb : parts[b])
-                if (trusted(pa) && trusted(pb) &&
-                    move_apart(R, greedy[pa], greedy[pb], cfg.min_covisible_frames, eps))
-                    return false;
+                if (parts_apart(pa, pb)) return false;
         return true;
     };
     for (;;) {

@@ -126,11 +126,17 @@ CaseResult run_partnet_case(const std::string& scene) {
     return run_case(*it, options);
 }
 
-// Expects each true joint to a child of index first_child or more to be estimated revolute
-// within 2 deg / 1 cm (the axis target of Katz 2013's pipeline); returns how many were scored.
-int expect_hinges_within_target(const ModelEvaluation& e, int first_child, const char* part) {
+// Runs the PartNet case `scene` as the suite does and expects each true joint to a child of
+// index first_child or more to be estimated revolute within 2 deg / 1 cm (the axis target of
+// Katz 2013's pipeline); returns how many were scored (0 when the case did not run).
+int expect_hinges_within_target(const std::string& scene, int first_child, const char* part) {
+    const CaseResult r = run_partnet_case(scene);
+    if (!r.ok || !r.evaluation) {
+        ADD_FAILURE() << scene << ": " << r.message;
+        return 0;
+    }
     int scored = 0;
-    for (const JointScore& j : e.joints) {
+    for (const JointScore& j : r.evaluation->joints) {
         if (j.true_child < first_child) continue;
         ++scored;
         if (!j.estimated_type) {
@@ -178,10 +184,7 @@ TEST(Suite, BodySeenOnlyBetweenTheScoredFramesIsMatchedAndItsHingeScored) {
 // (BENCHMARK.md).
 TEST(Suite, FarLidsAreHingesWithTheNoiseOfTheirDepth) {
     ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Box/100154/mobility.urdf");
-    const CaseResult r = run_partnet_case("Box/100154");
-    ASSERT_TRUE(r.ok) << r.message;
-    ASSERT_TRUE(r.evaluation.has_value());
-    EXPECT_EQ(expect_hinges_within_target(*r.evaluation, 2, "lid"), 3);
+    EXPECT_EQ(expect_hinges_within_target("Box/100154", 2, "lid"), 3);
 }
 
 // The PartNet fridge as the suite renders it: its two doors hang on one hinge line and turn
@@ -193,10 +196,7 @@ TEST(Suite, FarLidsAreHingesWithTheNoiseOfTheirDepth) {
 // within 0.69 deg / 2.3 mm.
 TEST(Suite, CoaxialDoorsTurnedOneAfterTheOtherAreTwoHinges) {
     ARTICULATE_REQUIRE_DATA(urdf, "partnet-mobility/Fridge/12036/mobility.urdf");
-    const CaseResult r = run_partnet_case("Fridge/12036");
-    ASSERT_TRUE(r.ok) << r.message;
-    ASSERT_TRUE(r.evaluation.has_value());
-    EXPECT_EQ(expect_hinges_within_target(*r.evaluation, 1, "door"), 2);
+    EXPECT_EQ(expect_hinges_within_target("Fridge/12036", 1, "door"), 2);
 }
 
 }  // namespace
