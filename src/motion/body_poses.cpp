@@ -49,14 +49,22 @@ void fit_frames(const FeatureTracks& tracks, const std::vector<int>& features,
     if (grow)
         for (size_t k = 0; k < features.size(); ++k)
             if (!model[k]) pending.push_back(k);
+    const size_t m = features.size();
     for (int t = first + step; t >= 0 && t < tracks.num_frames(); t += step) {
-        src.clear();
-        dst.clear();
-        for (size_t k = 0; k < features.size(); ++k)
-            if (model[k] && tracks.at(features[k], t).has_point) {
-                src.push_back(*model[k]);
-                dst.push_back(point_of(tracks, features[k], t));
-            }
+        // Every pair written, and the count advanced where both exist: without the branch,
+        // which missing points made unpredictable (this gather was a fifth of the body poses'
+        // time at n = 300, k = 150).
+        src.resize(m);
+        dst.resize(m);
+        size_t count = 0;
+        for (size_t k = 0; k < m; ++k) {
+            const TrackObservation& o = tracks.at(features[k], t);
+            src[count] = model[k].value_or(Eigen::Vector3d::Zero());
+            dst[count] = o.point.cast<double>();
+            count += model[k].has_value() & o.has_point;
+        }
+        src.resize(count);
+        dst.resize(count);
         if (static_cast<int>(src.size()) < config.min_points) continue;
         fit.seed = config.fit.seed + static_cast<uint64_t>(t);
         RigidFitResult r = fit_rigid(src, dst, fit);
