@@ -28,42 +28,47 @@ struct Lanes {
 };
 
 /// W consecutive features (a group: the columns of a tile) over the frames: entry (t, l) of
-/// coordinate c at c[t * stride + l]. A whole group points into FramePoints itself (stride n);
-/// the last group, when n is not a multiple of W, into a copy padded with NaN (missing points),
-/// so that a tile never reads past the end.
+/// coordinate c at c[t * stride + l], in fill_table's copy of the points packed group by group
+/// (the last group padded with NaN, missing points, so that a tile never reads past the end).
 struct GroupPoints {
     const float *x, *y, *z;
     size_t stride;
 };
 
-/// Running minimum and maximum over the k frames, taken in the order `order`, of the squared
+/// Running minimum and maximum over frames taken in the order `order`, of the squared
 /// distance between B rows (lanes r0.. of group `rows`) and the W columns of group `cols`;
-/// written once to lo and hi (B x W, row-major). Register-blocked: the running values stay in
-/// registers while the frames stream past, instead of a load and a store each per frame; each
-/// frame costs 3 column loads and 3 B row broadcasts. 4 rows x 8 columns in the AVX2 version (8
-/// of its 16 registers hold the running values), 4 x 4 in the baseline one (SSE: 8 of 16
+/// in lo and hi (B x W, row-major), read and written once. Register-blocked: the running values
+/// stay in registers while the frames stream past, instead of a load and a store each per frame;
+/// each frame costs 3 column loads and 3 B row broadcasts. 4 rows x 8 columns in the AVX2 version
+/// (8 of its 16 registers hold the running values), 4 x 4 in the baseline one (SSE: 8 of 16
 /// registers as well), 8 x 16 with AVX-512 (16 of 32). A missing point is NaN and so is every
 /// squared distance it enters: the selects below are std::min(lo, d2) and std::max(hi, d2),
 /// which keep their first argument when the comparison with NaN fails, so such pairs change
 /// neither, and the loop needs no mask or branch. Min and max of the squared distance suffice:
 /// sqrt is monotonic, so d_max - d_min follows exactly from them.
 ///
-/// Min and max do not depend on the order of the frames, so they are taken in an order spread
-/// over the sequence (compute_pairwise_ranges); after kCheckFrames and 2 kCheckFrames frames, if
-/// every pair of the tile has a range of at least `cap`, the rest is skipped: a pair of features on
-/// two bodies that move apart reaches it within the first frames. The results are the exact ranges
-/// below cap, and at least cap otherwise (the range over the frames taken so far).
+/// The frames order[from] .. order[to - 1] are taken; lo and hi hold the running values
+/// before them (from > 0) and after them. Min and max do not depend on the order of the frames,
+/// so they are taken in an order spread over the sequence (compute_pairwise_ranges); with a
+/// finite `cap`, after kTileCheckFrames frames, if every pair of the tile has a range of at
+/// least cap, the rest is skipped and false returned: a pair of features on two bodies that
+/// move apart reaches it within the first frames.
+constexpr size_t kTileCheckFrames = 16;
 template <size_t B, size_t W>
-[[gnu::always_inline]] inline void min_max_tile(GroupPoints rows, size_t r0, GroupPoints cols,
-                                                const std::uint32_t* __restrict order, size_t k,
-                                                float cap, float* __restrict lo_out,
-                                                float* __restrict hi_out) {
+[[gnu::always_inline]] inline bool min_max_tile(GroupPoints rows, size_t r0, GroupPoints cols,
+                                                const std::uint32_t* __restrict order, size_t from,
+                                                size_t to, float cap, float* __restrict lo_io,
+                                                float* __restrict hi_io) {
     using V = typename Lanes<W>::type;
-    constexpr size_t kCheckFrames = 16;
     V lo[B], hi[B];
-    for (size_t r = 0; r < B; ++r) {
-        lo[r] = V{} + std::numeric_limits<float>::infinity();
-        hi[r] = V{} - std::numeric_limits<float>::infinity();
+    if (from == 0) {
+        for (size_t r = 0; r < B; ++r) {
+            lo[r] = V{} + std::numeric_limits<float>::infinity();
+            hi[r] = V{} - std::numeric_limits<float>::infinity();
+        }
+    } else {
+        std::memcpy(lo, lo_io, sizeof lo);
+        std::memcpy(hi, hi_io, sizeof hi);
     }
     const float* __restrict rx = rows.x + r0;
     const float* __restrict ry = rows.y + r0;
@@ -72,8 +77,9 @@ template <size_t B, size_t W>
     const float* __restrict cy = cols.y;
     const float* __restrict cz = cols.z;
     const bool capped = cap < std::numeric_limits<float>::infinity();
-    for (size_t i0 = 0; i0 < k; i0 += kCheckFrames) {
-        const size_t i1 = std::min(k, i0 + kCheckFrames);
+    bool all_frames = true;
+    for (size_t i0 = from; i0 < to; i0 += kTileCheckFrames) {
+        const size_t i1 = std::min(to, i0 + kTileCheckFrames);
         for (size_t i = i0; i < i1; ++i) {
             const size_t t = order[i];
             V x, y, z;
@@ -89,9 +95,8 @@ template <size_t B, size_t W>
                 hi[r] = hi[r] < d2 ? d2 : hi[r];  // std::max(hi, d2)
             }
         }
-        // Checked after the first two blocks only: pairs that are going to reach cap mostly do
-        // by then, and later checks cost more than they saved.
-        if (!capped || i1 == k || i1 > 2 * kCheckFrames) continue;
+        // Checked after the first block only; fill_table checks the rows after the second.
+        if (!capped || i1 == to || i0 > from) continue;
         // The range as fill_table computes it (a pair not yet seen together is NaN and fails).
         float l[B * W], h[B * W];
         std::memcpy(l, lo, sizeof l);
@@ -99,10 +104,14 @@ template <size_t B, size_t W>
         int below = 0;
         for (size_t c = 0; c < B * W; ++c)
             below |= std::sqrt(h[c]) - std::sqrt(l[c]) >= cap ? 0 : 1;
-        if (!below) break;
+        if (!below) {
+            all_frames = false;
+            break;
+        }
     }
-    std::memcpy(lo_out, lo, sizeof lo);
-    std::memcpy(hi_out, hi, sizeof hi);
+    std::memcpy(lo_io, lo, sizeof lo);
+    std::memcpy(hi_io, hi, sizeof hi);
+    return all_frames;
 }
 
 /// Copies the upper triangle of the n x n table a into the lower one, in square tiles that stay
@@ -126,26 +135,68 @@ template <size_t B, size_t W>
     static_assert(W % B == 0, "a block of rows lies within one group");
     const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
     const size_t words = static_cast<size_t>(p.mask_words);
-    const size_t whole = n / W * W;  // features in whole groups
-    std::vector<float> tail(n > whole ? 3 * k * W : 0, std::numeric_limits<float>::quiet_NaN());
-    for (size_t t = 0; t < k && n > whole; ++t)
-        for (size_t a = whole; a < n; ++a) {
-            tail[t * W + a - whole] = p.x[t * n + a];
-            tail[(k + t) * W + a - whole] = p.y[t * n + a];
-            tail[(2 * k + t) * W + a - whole] = p.z[t * n + a];
+    // The points repacked group by group, each group's frames one after another (x, y, z of
+    // its W features per frame; the last group padded with NaN, missing points): a tile's
+    // frames then lie in 3 W floats each of two blocks of 3 k W floats that stay in the L1
+    // cache, where in the frame-major arrays each frame of a tile touched six cache lines,
+    // brought from L2 again for every tile.
+    const size_t groups = (n + W - 1) / W, frame_floats = 3 * W;
+    std::vector<float> packed(groups * k * frame_floats, std::numeric_limits<float>::quiet_NaN());
+    for (size_t g = 0; g < groups; ++g) {
+        const size_t a0 = g * W, width = std::min(W, n - a0);
+        float* __restrict to = packed.data() + g * k * frame_floats;
+        for (size_t t = 0; t < k; ++t, to += frame_floats) {
+            std::memcpy(to, p.x.data() + t * n + a0, width * sizeof(float));
+            std::memcpy(to + W, p.y.data() + t * n + a0, width * sizeof(float));
+            std::memcpy(to + 2 * W, p.z.data() + t * n + a0, width * sizeof(float));
         }
+    }
     const auto group = [&](size_t j0) {
-        if (j0 < whole) return GroupPoints{p.x.data() + j0, p.y.data() + j0, p.z.data() + j0, n};
-        return GroupPoints{tail.data(), tail.data() + k * W, tail.data() + 2 * k * W, W};
+        const float* base = packed.data() + j0 / W * k * frame_floats;
+        return GroupPoints{base, base + W, base + 2 * W, frame_floats};
     };
+    constexpr float kNoCap = std::numeric_limits<float>::infinity();
+    const bool capped = cap < kNoCap;
     float lo[B * W], hi[B * W], range[B * W];
     for (size_t i0 = 0; i0 < std::min(n, rows_needed); i0 += B) {
         const GroupPoints rows = group(i0 / W * W);
         for (size_t j0 = i0 / W * W; j0 < n; j0 += W) {
-            min_max_tile<B, W>(rows, i0 % W, group(j0), order, k, cap, lo, hi);
+            // The first two blocks of frames, where the pairs that are going to reach cap
+            // mostly do.
+            const GroupPoints cols = group(j0);
+            const size_t first = std::min(k, 2 * kTileCheckFrames);
+            const bool going_on =
+                min_max_tile<B, W>(rows, i0 % W, cols, order, 0, first, cap, lo, hi);
             // The whole tile at once, so that the square roots are vector instructions: one by
             // one below they took a tenth of this function's time.
             for (size_t c = 0; c < B * W; ++c) range[c] = std::sqrt(hi[c]) - std::sqrt(lo[c]);
+            // After the second block and the fourth, the rows with a pair still below cap go
+            // on alone (checks after that cost more than they saved). In a tile that straddles
+            // two bodies often a single pair (two features near a hinge, say) stays below cap,
+            // and the whole tile ran the sequence for it: in the benchmark's scene 255 of the
+            // 508 tiles that ran to the end needed 1 to 3 of their 4 rows. The rows left have
+            // their range over the frames taken so far, at least cap.
+            size_t done = first;
+            while (going_on && done < k) {
+                int below_in_row[B] = {};
+                for (size_t c = 0; c < B * W; ++c) below_in_row[c / W] |= range[c] >= cap ? 0 : 1;
+                int rows_below = 0;
+                for (size_t r = 0; r < B; ++r) rows_below += below_in_row[r];
+                if (rows_below == 0) break;
+                const size_t next = capped && done < 4 * kTileCheckFrames
+                                        ? std::min(k, done + 2 * kTileCheckFrames)
+                                        : k;
+                if (rows_below == static_cast<int>(B) || !capped) {
+                    min_max_tile<B, W>(rows, i0 % W, cols, order, done, next, kNoCap, lo, hi);
+                } else {
+                    for (size_t r = 0; r < B; ++r)
+                        if (below_in_row[r])
+                            min_max_tile<1, W>(rows, i0 % W + r, cols, order, done, next, kNoCap,
+                                               lo + r * W, hi + r * W);
+                }
+                done = next;
+                for (size_t c = 0; c < B * W; ++c) range[c] = std::sqrt(hi[c]) - std::sqrt(lo[c]);
+            }
             for (size_t r = 0; r < B && i0 + r < n; ++r) {
                 const size_t i = i0 + r;
                 // Columns after the diagonal only (the upper triangle), none past the padding.
@@ -208,25 +259,33 @@ template <size_t W>
             mt[a] = ok ? 1.0f : 0.0f;
         }
     }
-    for (size_t a0 = 0; a0 < n; a0 += W)
-        for (int t = 0; t < static_cast<int>(k); ++t) {
-            // Per feature over the window, with w = u - t the frame offset: the sums of 1, w, w^2
-            // over the frames with a point, and of the point and w times the point.
-            V sx{}, sy{}, sz{}, s0{}, s1{}, s2{}, wx{}, wy{}, wz{};
-            for (int u = std::max(0, t - h); u <= std::min(static_cast<int>(k) - 1, t + h); ++u) {
-                const float w = static_cast<float>(u - t), ww = w * w;
+    const int K = static_cast<int>(k);
+    for (size_t a0 = 0; a0 < n; a0 += W) {
+        // The sums of 1, w and w^2 over the frames with a point (w = u - t, the frame offset)
+        // are small integers, exact in float in any order: so they slide from frame to frame
+        // (one frame leaves the window, one enters) and equal the direct sums.
+        V s0{}, s1{}, s2{};
+        for (int u = 0; u <= std::min(K - 1, h); ++u) {
+            V mu;
+            std::memcpy(&mu, m0.data() + static_cast<size_t>(u) * np + a0, sizeof mu);
+            const float w = static_cast<float>(u);
+            s0 += mu;
+            s1 += w * mu;
+            s2 += w * w * mu;
+        }
+        for (int t = 0; t < K; ++t) {
+            // Per feature over the window, the sums of the point and of w times the point.
+            V sx{}, sy{}, sz{}, wx{}, wy{}, wz{};
+            for (int u = std::max(0, t - h); u <= std::min(K - 1, t + h); ++u) {
+                const float w = static_cast<float>(u - t);
                 const size_t at = static_cast<size_t>(u) * np + a0;
-                V xu, yu, zu, mu;
+                V xu, yu, zu;
                 std::memcpy(&xu, x0.data() + at, sizeof xu);
                 std::memcpy(&yu, y0.data() + at, sizeof yu);
                 std::memcpy(&zu, z0.data() + at, sizeof zu);
-                std::memcpy(&mu, m0.data() + at, sizeof mu);
                 sx += xu;
                 sy += yu;
                 sz += zu;
-                s0 += mu;
-                s1 += w * mu;
-                s2 += ww * mu;
                 wx += w * xu;
                 wy += w * yu;
                 wz += w * zu;
@@ -252,15 +311,31 @@ template <size_t W>
                 std::memcpy(p.x.data() + row, &ox, sizeof ox);
                 std::memcpy(p.y.data() + row, &oy, sizeof oy);
                 std::memcpy(p.z.data() + row, &oz, sizeof oz);
-                continue;
+            } else {
+                for (size_t l = 0; l < n - a0; ++l) {  // the last, partial vector
+                    if (m[l] == 0.0f) continue;
+                    p.x[row + l] = vx[l];
+                    p.y[row + l] = vy[l];
+                    p.z[row + l] = vz[l];
+                }
             }
-            for (size_t l = 0; l < n - a0; ++l) {  // the last, partial vector
-                if (m[l] == 0.0f) continue;
-                p.x[row + l] = vx[l];
-                p.y[row + l] = vy[l];
-                p.z[row + l] = vz[l];
-            }
+            // To frame t + 1: frame t - h leaves (offset -h), t + h + 1 enters (offset h + 1);
+            // the sums about t then shift by one frame.
+            V leaves{}, enters{};
+            if (t - h >= 0)
+                std::memcpy(&leaves, m0.data() + static_cast<size_t>(t - h) * np + a0,
+                            sizeof leaves);
+            if (t + h + 1 < K)
+                std::memcpy(&enters, m0.data() + static_cast<size_t>(t + h + 1) * np + a0,
+                            sizeof enters);
+            const float hf = static_cast<float>(h), h1 = static_cast<float>(h + 1);
+            const V A = s1 + hf * leaves + h1 * enters;            // sum of (u - t) m_u, new window
+            const V B = s2 - hf * hf * leaves + h1 * h1 * enters;  // sum of (u - t)^2 m_u
+            s0 = s0 - leaves + enters;
+            s1 = A - s0;
+            s2 = B - (A + A) + s0;
         }
+    }
 }
 
 void fill_table_baseline(const FramePoints& p, const std::uint32_t* order, float cap, size_t rows,
@@ -327,20 +402,37 @@ FramePoints frame_points(const FeatureTracks& tracks, const std::vector<int>& fe
     p.n = static_cast<int>(features.size());
     p.k = tracks.num_frames();
     const size_t n = static_cast<size_t>(p.n), k = static_cast<size_t>(p.k);
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    p.x.assign(k * n, nan);
-    p.y.assign(k * n, nan);
-    p.z.assign(k * n, nan);
+    p.x.resize(k * n);
+    p.y.resize(k * n);
+    p.z.resize(k * n);
     p.mask_words = (p.k + 63) / 64;
-    p.seen.assign(n * static_cast<size_t>(p.mask_words), 0);
+    const size_t words = static_cast<size_t>(p.mask_words);
+    p.seen.assign(n * words, 0);
+    // Every entry written once, without a branch on has_point (a missing point is NaN), and
+    // through local pointers: with the vectors' members the compiler reloaded them after every
+    // store, and the loop took a tenth of the clustering's time.
+    constexpr std::uint32_t kQuietNanBits = 0x7fc00000u;
+    float* __restrict x = p.x.data();
+    float* __restrict y = p.y.data();
+    float* __restrict z = p.z.data();
+    std::uint64_t* __restrict seen = p.seen.data();
     for (size_t a = 0; a < n; ++a)
-        for (size_t t = 0; t < k; ++t) {
-            const TrackObservation& o = tracks.at(features[a], static_cast<int>(t));
-            if (!o.has_point) continue;
-            p.x[t * n + a] = o.point.x();
-            p.y[t * n + a] = o.point.y();
-            p.z[t * n + a] = o.point.z();
-            p.seen[a * static_cast<size_t>(p.mask_words) + t / 64] |= std::uint64_t{1} << (t % 64);
+        for (size_t q = 0; q < words; ++q) {
+            std::uint64_t mask = 0;
+            for (size_t t = q * 64; t < std::min(k, q * 64 + 64); ++t) {
+                const TrackObservation& o = tracks.at(features[a], static_cast<int>(t));
+                const std::uint32_t has = o.has_point ? 1u : 0u;
+                // Or-ing the exponent bits and the quiet bit into a value makes it a NaN.
+                const std::uint32_t missing = (has - 1u) & kQuietNanBits;
+                x[t * n + a] =
+                    std::bit_cast<float>(std::bit_cast<std::uint32_t>(o.point.x()) | missing);
+                y[t * n + a] =
+                    std::bit_cast<float>(std::bit_cast<std::uint32_t>(o.point.y()) | missing);
+                z[t * n + a] =
+                    std::bit_cast<float>(std::bit_cast<std::uint32_t>(o.point.z()) | missing);
+                mask |= static_cast<std::uint64_t>(has) << (t % 64);
+            }
+            seen[a * words + q] = mask;
         }
     return p;
 }
