@@ -14,6 +14,9 @@ namespace articulate::motion {
 namespace {
 
 using Points = std::vector<Eigen::Vector3d>;
+/// A flag per point: bytes, not std::vector<bool>, whose comparison went bit by bit (a fifth of
+/// the fit's own time, in the test whether a refit would change anything).
+using Mask = std::vector<std::uint8_t>;
 
 /// The rotation R maximising tr(R^T sigma) (Umeyama 1991, Eqs. 39-40: U S V^T from the SVD
 /// sigma = U D V^T, S flipping the last column when det(U) det(V) < 0). Computed from the
@@ -77,24 +80,26 @@ Pose umeyama_fit(const Points& src, const Points& dst, const std::vector<int>& i
 /// hypothesis against the best so far), stops and returns -1 as soon as the count can no longer
 /// exceed to_beat; inliers, sq and e2 are then incomplete.
 int count_inliers(const Points& src, const Points& dst, const Pose& T, double threshold,
-                  std::vector<bool>& inliers, double& sq, int to_beat = -1, double* e2 = nullptr) {
+                  Mask& inliers, double& sq, int to_beat = -1, double* e2 = nullptr) {
     const double t2 = threshold * threshold;
     const Eigen::Matrix3d R = T.linear();
     const Eigen::Vector3d t = T.translation();
     const int total = static_cast<int>(src.size());
     int n = 0;
     double s = 0.0;
+    // Without a branch on the outcome (mispredicted at every outlier): an outlier adds 0.0 to
+    // the sum, which leaves it as it is. The bound is tested at every point: after an inlier it
+    // is the one after the point before, so the count can stop one point earlier than a test
+    // at the outliers alone would, never with another outcome.
     for (int i = 0; i < total; ++i) {
         const size_t k = static_cast<size_t>(i);
         const double r2 = (R * src[k] + t - dst[k]).squaredNorm();
         if (e2) e2[k] = r2;
-        inliers[k] = r2 <= t2;
-        if (inliers[k]) {
-            ++n;
-            s += r2;
-        } else if (to_beat >= 0 && n + (total - 1 - i) <= to_beat) {
-            return -1;
-        }
+        const bool in = r2 <= t2;
+        inliers[k] = in;
+        n += in;
+        s += in ? r2 : 0.0;
+        if (to_beat >= 0 && n + (total - 1 - i) <= to_beat) return -1;
     }
     sq = s;
     return n;
@@ -176,7 +181,7 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
 
     // Well-tracked bodies are the common case: if the plain fit explains nearly every point,
     // the refit on its inliers below suffices.
-    std::vector<bool> inliers(static_cast<size_t>(n)), best(static_cast<size_t>(n));
+    Mask inliers(static_cast<size_t>(n)), best(static_cast<size_t>(n));
     // With the measured-noise cut on (below), every point's squared residual under T_best, and
     // under the hypothesis being counted: the cut starts from T_best's without a pass of its own
     // over the points, which cost half of its time. Per thread: this runs once per body and
@@ -194,8 +199,8 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
                                    cut ? e2_best.data() : nullptr);
     // The points T_best was fitted to; a refit on the same points gives the same pose, so it can
     // be skipped. A RANSAC sample's pose is fitted to three points only: none are marked.
-    std::vector<bool> fitted_to(static_cast<size_t>(n), true);
-    int fitted = n;  // their number (counting a vector<bool> is slow)
+    Mask fitted_to(static_cast<size_t>(n), 1);
+    int fitted = n;  // their number (cheaper kept than counted)
 
     if (best_count < n && best_count < config.accept_plain_share * n) {
         std::mt19937 rng(static_cast<std::mt19937::result_type>(config.seed));
@@ -227,7 +232,7 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
                 std::swap(best, inliers);
                 std::swap(e2_best, e2_other);
                 T_best = T;
-                fitted_to.assign(static_cast<size_t>(n), false);
+                fitted_to.assign(static_cast<size_t>(n), 0);
                 fitted = 0;
                 needed = samples_needed(count);
             }
@@ -240,7 +245,7 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
     // Refit on the inliers, then take the inliers of the refined pose (one local optimisation
     // step). When the inliers are the points the pose was fitted to, the refit would return the
     // same pose and inliers: stop (the common case of a body without outliers).
-    std::vector<bool> refined(static_cast<size_t>(n));
+    Mask refined(static_cast<size_t>(n));
     for (int round = 0; round < 2; ++round) {
         if (fitted == best_count && best == fitted_to) break;  // the counts first: cheap
         const std::vector<int> idx = indices_of(best);
@@ -297,9 +302,10 @@ RigidFitResult fit_rigid(const Points& src, const Points& dst, const RigidFitCon
             // needed). The residuals are T_best's, stored by its count.
             double max_cuttable2 = 0.0;
             for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
+                // Times 0 or 1 (r2 is finite): the compiler made the select two branches.
                 const double r2 = e2p[k];
-                const bool cuttable = r2 <= cap2 && r2 > floor2(k);
-                max_cuttable2 = std::max(max_cuttable2, cuttable ? r2 : 0.0);
+                const bool cuttable = (r2 <= cap2) & (r2 > floor2(k));
+                max_cuttable2 = std::max(max_cuttable2, r2 * static_cast<double>(cuttable));
             }
             if (num_in < kMinPointsToTrim || max_cuttable2 == 0.0) break;
             // The median of at most kMedianSample inliers evenly spread over them: the scale of

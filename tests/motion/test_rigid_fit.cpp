@@ -90,13 +90,13 @@ TEST(RigidFit, RejectsOutliersExactly) {
     const Pose T = random_pose(rng);
     const auto src = random_points(rng, 60);
     std::vector<Eigen::Vector3d> dst;
-    std::vector<bool> truth;
+    std::vector<std::uint8_t> truth;
     std::uniform_real_distribution<double> jump(0.05, 0.3);
     for (size_t i = 0; i < src.size(); ++i) {
         const bool outlier = i % 3 == 0;  // a third of the features mis-tracked
         dst.push_back(T * src[i] + (outlier ? Eigen::Vector3d(jump(rng), -jump(rng), jump(rng))
                                             : Eigen::Vector3d::Zero()));
-        truth.push_back(!outlier);
+        truth.push_back(outlier ? 0 : 1);
     }
     const RigidFitResult r = fit_rigid(src, dst, RigidFitConfig{});
     ASSERT_TRUE(r.ok) << r.message;

@@ -55,7 +55,7 @@ struct RigidFitResult {
     /// threshold (RigidFitConfig::refit_residual_factor).
     int num_fitted = 0;
     double rms = 0.0;  ///< [m] over the inliers
-    std::vector<bool> inliers;
+    std::vector<std::uint8_t> inliers;  ///< per point: 1 within inlier_threshold, else 0
     int iterations = 0;  ///< RANSAC samples drawn (0 when all points agreed with the plain fit)
     std::string message;
 };
