@@ -155,6 +155,31 @@ template <size_t B, size_t W>
         const float* base = packed.data() + j0 / W * k * frame_floats;
         return GroupPoints{base, base + W, base + 2 * W, frame_floats};
     };
+    // Frames with both points: the AND of the masks, unrolled for sequences of up to 256
+    // frames (the loop over the words took a seventh of this function's time at k = 150).
+    const std::uint64_t* __restrict seen = p.seen.data();
+    float* __restrict range_out = out.range.data();
+    std::uint16_t* __restrict covisible_out = out.covisible.data();
+    const auto covisible = [seen, words](size_t i, size_t j) {
+        const std::uint64_t* a = seen + i * words;
+        const std::uint64_t* b = seen + j * words;
+        const auto both = [a, b](size_t q) { return std::popcount(a[q] & b[q]); };
+        switch (words) {
+            case 1:
+                return both(0);
+            case 2:
+                return both(0) + both(1);
+            case 3:
+                return both(0) + both(1) + both(2);
+            case 4:
+                return both(0) + both(1) + both(2) + both(3);
+            default: {
+                int count = 0;
+                for (size_t q = 0; q < words; ++q) count += both(q);
+                return count;
+            }
+        }
+    };
     constexpr float kNoCap = std::numeric_limits<float>::infinity();
     const bool capped = cap < kNoCap;
     float lo[B * W], hi[B * W], range[B * W];
@@ -201,12 +226,10 @@ template <size_t B, size_t W>
                 const size_t i = i0 + r;
                 // Columns after the diagonal only (the upper triangle), none past the padding.
                 for (size_t j = std::max(j0, i + 1); j < std::min(j0 + W, n); ++j) {
-                    int count = 0;  // frames with both points: AND of the masks
-                    for (size_t q = 0; q < words; ++q)
-                        count += std::popcount(p.seen[i * words + q] & p.seen[j * words + q]);
+                    const int count = covisible(i, j);
                     const size_t c = r * W + (j - j0);
-                    out.range[i * n + j] = count > 0 ? range[c] : 0.0f;
-                    out.covisible[i * n + j] = static_cast<std::uint16_t>(std::min(count, 65535));
+                    range_out[i * n + j] = count > 0 ? range[c] : 0.0f;
+                    covisible_out[i * n + j] = static_cast<std::uint16_t>(std::min(count, 65535));
                 }
             }
         }

@@ -11,33 +11,38 @@
 using namespace articulate;
 using namespace articulate::test;
 
+// Over 30, 150 and 330 frames: frame masks of one, three and six 64-bit words (the count of
+// frames seen together is unrolled for up to four).
 TEST(PairwiseRanges, MatchBruteForceWithMissingPoints) {
-    const std::vector<SceneBody> bodies{
-        {20, {0, 0, 1.5}, 0.5, [](int) { return Eigen::Isometry3d::Identity(); }},
-        {15, {0.3, 0, 1.2}, 0.2, [](int t) { return translation({0.004 * t, 0, 0}); }}};
-    const RigidScene s = make_rigid_scene(bodies, 30, 0.003, 0.3, 7);
-    std::vector<int> all;
-    for (int f = 0; f < s.tracks.num_features(); ++f) all.push_back(f);
-    const segmentation::PairwiseRanges R = segmentation::compute_pairwise_ranges(s.tracks, all);
-    ASSERT_EQ(R.n, 35);
-    // Oracle: the direct definition, in double precision, per pair.
-    for (int i = 0; i < R.n; ++i)
-        for (int j = 0; j < R.n; ++j) {
-            double lo = std::numeric_limits<double>::max(), hi = 0;
-            int count = 0;
-            for (int t = 0; t < s.tracks.num_frames(); ++t) {
-                const auto& a = s.tracks.at(i, t);
-                const auto& b = s.tracks.at(j, t);
-                if (!a.has_point || !b.has_point) continue;
-                const double d = (a.point.cast<double>() - b.point.cast<double>()).norm();
-                lo = std::min(lo, d);
-                hi = std::max(hi, d);
-                ++count;
+    for (const int frames : {30, 150, 330}) {
+        const std::vector<SceneBody> bodies{
+            {20, {0, 0, 1.5}, 0.5, [](int) { return Eigen::Isometry3d::Identity(); }},
+            {15, {0.3, 0, 1.2}, 0.2, [](int t) { return translation({0.004 * t, 0, 0}); }}};
+        const RigidScene s = make_rigid_scene(bodies, frames, 0.003, 0.3, 7);
+        std::vector<int> all;
+        for (int f = 0; f < s.tracks.num_features(); ++f) all.push_back(f);
+        const segmentation::PairwiseRanges R = segmentation::compute_pairwise_ranges(s.tracks, all);
+        ASSERT_EQ(R.n, 35);
+        // Oracle: the direct definition, in double precision, per pair.
+        for (int i = 0; i < R.n; ++i)
+            for (int j = 0; j < R.n; ++j) {
+                double lo = std::numeric_limits<double>::max(), hi = 0;
+                int count = 0;
+                for (int t = 0; t < s.tracks.num_frames(); ++t) {
+                    const auto& a = s.tracks.at(i, t);
+                    const auto& b = s.tracks.at(j, t);
+                    if (!a.has_point || !b.has_point) continue;
+                    const double d = (a.point.cast<double>() - b.point.cast<double>()).norm();
+                    lo = std::min(lo, d);
+                    hi = std::max(hi, d);
+                    ++count;
+                }
+                if (i == j) continue;
+                ASSERT_EQ(R.covisible_at(i, j), count) << frames << " frames, " << i << "," << j;
+                EXPECT_NEAR(R.range_at(i, j), count ? hi - lo : 0.0, 2e-6)
+                    << frames << " frames, " << i << "," << j;
             }
-            if (i == j) continue;
-            ASSERT_EQ(R.covisible_at(i, j), count) << i << "," << j;
-            EXPECT_NEAR(R.range_at(i, j), count ? hi - lo : 0.0, 2e-6) << i << "," << j;
-        }
+    }
 }
 
 TEST(PairwiseRanges, RigidPairsHaveZeroRangeWithoutNoise) {
