@@ -88,9 +88,9 @@ int count_inliers(const Points& src, const Points& dst, const Pose& T, double th
     int n = 0;
     double s = 0.0;
     // Without a branch on the outcome (mispredicted at every outlier): an outlier adds 0.0 to
-    // the sum, which leaves it as it is. The bound is tested at every point: after an inlier it
-    // is the one after the point before, so the count can stop one point earlier than a test
-    // at the outliers alone would, never with another outcome.
+    // the sum, which leaves it as it is. The bound is tested at every point; an inlier leaves it
+    // as it was, so the count stops where a test at the outliers alone would, or at the first
+    // point when even all of them could not beat to_beat: the same outcome either way.
     for (int i = 0; i < total; ++i) {
         const size_t k = static_cast<size_t>(i);
         const double r2 = (R * src[k] + t - dst[k]).squaredNorm();

@@ -285,8 +285,9 @@ template <size_t W>
     const int K = static_cast<int>(k);
     for (size_t a0 = 0; a0 < n; a0 += W) {
         // The sums of 1, w and w^2 over the frames with a point (w = u - t, the frame offset)
-        // are small integers, exact in float in any order: so they slide from frame to frame
-        // (one frame leaves the window, one enters) and equal the direct sums.
+        // are small integers, exact in float in any order (below 2^24 for half windows up to
+        // 200 frames): so they slide from frame to frame (one frame leaves the window, one
+        // enters) and equal the direct sums.
         V s0{}, s1{}, s2{};
         for (int u = 0; u <= std::min(K - 1, h); ++u) {
             V mu;
