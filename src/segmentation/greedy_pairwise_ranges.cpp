@@ -8,8 +8,9 @@
 #include <limits>
 
 // On x86 the O(k n^2) loop below and the smoothing are compiled for the baseline ISA, for AVX2
-// and for AVX-512, and the CPU picks one at run time: 4, 8 or 16 floats per instruction. Without FMA (the file is compiled with -ffp-contract=off), so that every version
-// rounds every operation alike and gives bit-identical results on any machine.
+// and for AVX-512, and the CPU picks one at run time: 4, 8 or 16 floats per instruction. Without
+// FMA (the file is compiled with -ffp-contract=off), so that every version rounds every operation
+// alike and gives bit-identical results on any machine.
 #if defined(__GNUC__) && defined(__x86_64__)
 #define ARTICULATE_RANGES_AVX2 1
 #include <immintrin.h>
@@ -49,15 +50,12 @@ struct GroupPoints {
 ///
 /// The frames order[from] .. order[to - 1] are taken; lo and hi hold the running values
 /// before them (from > 0) and after them. Min and max do not depend on the order of the frames,
-/// so they are taken in an order spread over the sequence (compute_pairwise_ranges); with a
-/// finite `cap`, after kTileCheckFrames frames, if every pair of the tile has a range of at
-/// least cap, the rest is skipped and false returned: a pair of features on two bodies that
-/// move apart reaches it within the first frames.
-constexpr size_t kTileCheckFrames = 16;
+/// so they are taken in an order spread over the sequence (compute_pairwise_ranges), and
+/// fill_table may stop a tile, or some of its rows, between calls.
 template <size_t B, size_t W>
-[[gnu::always_inline]] inline bool min_max_tile(GroupPoints rows, size_t r0, GroupPoints cols,
+[[gnu::always_inline]] inline void min_max_tile(GroupPoints rows, size_t r0, GroupPoints cols,
                                                 const std::uint32_t* __restrict order, size_t from,
-                                                size_t to, float cap, float* __restrict lo_io,
+                                                size_t to, float* __restrict lo_io,
                                                 float* __restrict hi_io) {
     using V = typename Lanes<W>::type;
     V lo[B], hi[B];
@@ -76,42 +74,23 @@ template <size_t B, size_t W>
     const float* __restrict cx = cols.x;
     const float* __restrict cy = cols.y;
     const float* __restrict cz = cols.z;
-    const bool capped = cap < std::numeric_limits<float>::infinity();
-    bool all_frames = true;
-    for (size_t i0 = from; i0 < to; i0 += kTileCheckFrames) {
-        const size_t i1 = std::min(to, i0 + kTileCheckFrames);
-        for (size_t i = i0; i < i1; ++i) {
-            const size_t t = order[i];
-            V x, y, z;
-            std::memcpy(&x, cx + t * cols.stride, sizeof x);
-            std::memcpy(&y, cy + t * cols.stride, sizeof y);
-            std::memcpy(&z, cz + t * cols.stride, sizeof z);
-            const size_t at = t * rows.stride;
+    for (size_t i = from; i < to; ++i) {
+        const size_t t = order[i];
+        V x, y, z;
+        std::memcpy(&x, cx + t * cols.stride, sizeof x);
+        std::memcpy(&y, cy + t * cols.stride, sizeof y);
+        std::memcpy(&z, cz + t * cols.stride, sizeof z);
+        const size_t at = t * rows.stride;
 #pragma GCC unroll 8
-            for (size_t r = 0; r < B; ++r) {
-                const V dx = x - rx[at + r], dy = y - ry[at + r], dz = z - rz[at + r];
-                const V d2 = dx * dx + dy * dy + dz * dz;
-                lo[r] = d2 < lo[r] ? d2 : lo[r];  // std::min(lo, d2)
-                hi[r] = hi[r] < d2 ? d2 : hi[r];  // std::max(hi, d2)
-            }
-        }
-        // Checked after the first block only; fill_table checks the rows after the second.
-        if (!capped || i1 == to || i0 > from) continue;
-        // The range as fill_table computes it (a pair not yet seen together is NaN and fails).
-        float l[B * W], h[B * W];
-        std::memcpy(l, lo, sizeof l);
-        std::memcpy(h, hi, sizeof h);
-        int below = 0;
-        for (size_t c = 0; c < B * W; ++c)
-            below |= std::sqrt(h[c]) - std::sqrt(l[c]) >= cap ? 0 : 1;
-        if (!below) {
-            all_frames = false;
-            break;
+        for (size_t r = 0; r < B; ++r) {
+            const V dx = x - rx[at + r], dy = y - ry[at + r], dz = z - rz[at + r];
+            const V d2 = dx * dx + dy * dy + dz * dz;
+            lo[r] = d2 < lo[r] ? d2 : lo[r];  // std::min(lo, d2)
+            hi[r] = hi[r] < d2 ? d2 : hi[r];  // std::max(hi, d2)
         }
     }
     std::memcpy(lo_io, lo, sizeof lo);
     std::memcpy(hi_io, hi, sizeof hi);
-    return all_frames;
 }
 
 /// Copies the upper triangle of the n x n table a into the lower one, in square tiles that stay
@@ -125,6 +104,9 @@ void mirror_upper_triangle(std::vector<T>& a, size_t n) {
                 for (size_t j = std::max(j0, i + 1); j < std::min(j0 + kTile, n); ++j)
                     a[j * n + i] = a[i * n + j];
 }
+
+/// Frames in a tile's first block (fill_table).
+constexpr size_t kTileCheckFrames = 16;
 
 /// The upper triangle of the table, in tiles of B rows by W columns (a block of rows
 /// against its own column group and every later one), for the blocks of rows that hold one of
@@ -186,41 +168,47 @@ template <size_t B, size_t W>
     for (size_t i0 = 0; i0 < std::min(n, rows_needed); i0 += B) {
         const GroupPoints rows = group(i0 / W * W);
         for (size_t j0 = i0 / W * W; j0 < n; j0 += W) {
-            // The first two blocks of frames, where the pairs that are going to reach cap
-            // mostly do.
+            // With a finite cap the frames are taken in blocks ending at kTileCheckFrames, 2
+            // and 4 times that, then the rest; after each block the rows whose pairs have all
+            // reached cap stop (after the first, only the whole tile): a pair of features on
+            // two bodies that move apart reaches it within the first frames, and checks after
+            // the fourth block cost more than they saved. In a tile that straddles two bodies
+            // often a single pair (two features near a hinge, say) stays below cap, and the
+            // whole tile ran the sequence for it: in the benchmark's scene 255 of the 508 tiles
+            // that ran to the end needed 1 to 3 of their 4 rows; so the rows left go on one by
+            // one. The rows stopped have their range over the frames taken so far, at least cap.
             const GroupPoints cols = group(j0);
-            const size_t first = std::min(k, 2 * kTileCheckFrames);
-            const bool going_on =
-                min_max_tile<B, W>(rows, i0 % W, cols, order, 0, first, cap, lo, hi);
-            // The whole tile at once, so that the square roots are vector instructions: one by
-            // one below they took a tenth of this function's time.
-            for (size_t c = 0; c < B * W; ++c) range[c] = std::sqrt(hi[c]) - std::sqrt(lo[c]);
-            // After the second block and the fourth, the rows with a pair still below cap go
-            // on alone (checks after that cost more than they saved). In a tile that straddles
-            // two bodies often a single pair (two features near a hinge, say) stays below cap,
-            // and the whole tile ran the sequence for it: in the benchmark's scene 255 of the
-            // 508 tiles that ran to the end needed 1 to 3 of their 4 rows. The rows left have
-            // their range over the frames taken so far, at least cap.
-            size_t done = first;
-            while (going_on && done < k) {
+            int row_on[B];
+            std::fill(row_on, row_on + B, 1);
+            int rows_on = static_cast<int>(B);
+            for (size_t done = 0; done < k && rows_on > 0;) {
+                const size_t next = !capped ? k
+                                    : done < 4 * kTileCheckFrames
+                                        ? std::min(k, std::max<size_t>(2 * done, kTileCheckFrames))
+                                        : k;
+                if (rows_on == static_cast<int>(B)) {
+                    min_max_tile<B, W>(rows, i0 % W, cols, order, done, next, lo, hi);
+                } else {
+                    for (size_t r = 0; r < B; ++r)
+                        if (row_on[r])
+                            min_max_tile<1, W>(rows, i0 % W + r, cols, order, done, next,
+                                               lo + r * W, hi + r * W);
+                }
+                // The whole tile at once, so that the square roots are vector instructions:
+                // one by one below they took a tenth of this function's time.
+                for (size_t c = 0; c < B * W; ++c) range[c] = std::sqrt(hi[c]) - std::sqrt(lo[c]);
+                const bool first_block = done == 0;
+                done = next;
+                if (!capped || done == k) continue;
+                // A pair not yet seen together is NaN and keeps its row going.
                 int below_in_row[B] = {};
                 for (size_t c = 0; c < B * W; ++c) below_in_row[c / W] |= range[c] >= cap ? 0 : 1;
                 int rows_below = 0;
                 for (size_t r = 0; r < B; ++r) rows_below += below_in_row[r];
                 if (rows_below == 0) break;
-                const size_t next = capped && done < 4 * kTileCheckFrames
-                                        ? std::min(k, done + 2 * kTileCheckFrames)
-                                        : k;
-                if (rows_below == static_cast<int>(B) || !capped) {
-                    min_max_tile<B, W>(rows, i0 % W, cols, order, done, next, kNoCap, lo, hi);
-                } else {
-                    for (size_t r = 0; r < B; ++r)
-                        if (below_in_row[r])
-                            min_max_tile<1, W>(rows, i0 % W + r, cols, order, done, next, kNoCap,
-                                               lo + r * W, hi + r * W);
-                }
-                done = next;
-                for (size_t c = 0; c < B * W; ++c) range[c] = std::sqrt(hi[c]) - std::sqrt(lo[c]);
+                if (first_block) continue;
+                std::copy(below_in_row, below_in_row + B, row_on);
+                rows_on = rows_below;
             }
             for (size_t r = 0; r < B && i0 + r < n; ++r) {
                 const size_t i = i0 + r;
@@ -500,10 +488,15 @@ void smooth_frame_points(FramePoints& points, int half_window) {
     if (half_window <= 0 || points.n == 0) return;
     switch (simd_in_use()) {
 #ifdef ARTICULATE_RANGES_AVX2
-        case Simd::Avx512: smooth_avx512(points, half_window); break;
-        case Simd::Avx2: smooth_avx2(points, half_window); break;
+        case Simd::Avx512:
+            smooth_avx512(points, half_window);
+            break;
+        case Simd::Avx2:
+            smooth_avx2(points, half_window);
+            break;
 #endif
-        default: smooth_baseline(points, half_window);
+        default:
+            smooth_baseline(points, half_window);
     }
 }
 
