@@ -424,37 +424,80 @@ JointFitResult fit(const Data& d, const RigidTrajectory* poses, const JointFitCo
 /// The free-motion test's loss scale in measured noise sigmas: the refinement's 3 sigma.
 constexpr double kFreeMotionLossScale = 3.0;
 
-/// JointFitResult::axis_std and origin_std by the bootstrap (Efron 1979) of
-/// JointFitConfig::hinge_resamples: each resample draws as many trajectories as there are,
-/// with replacement, and refines the hinge on them from the refined one (`refined`, the
-/// starting angles as for it). By hand: the resampling is a few lines, and no library listed
-/// for the project offers a bootstrap over a Ceres problem.
+/// JointFitResult::axis_std and origin_std, clustered two ways, by trajectory and by frame
+/// (Cameron, Gelbach, Miller 2011, "Robust inference with multiway clustering", Sec. 2), from
+/// three bootstraps of JointFitConfig::hinge_resamples each, every resample refining the hinge
+/// from the refined one (`hinge`, refined on `key` from `angles`):
+/// - by trajectory (Efron 1979): as many trajectories as there are, drawn with replacement; it
+///   sees errors a feature carries through its frames (one that slid along an edge, or stuck
+///   to a shadow), and a hinge that rests on a few features;
+/// - by frame, the wild bootstrap (Wu 1986): every observation kept, its residual about the
+///   refined model turned around, y* = fitted + s (y - fitted), with one random sign s per
+///   frame; it sees the errors all features share in a frame (the parent's pose error of the
+///   frame moves every child feature with it, in the parent's frame);
+/// - by observation, the same with a sign per observation: the independent noise, which the
+///   other two both count.
+/// The spread's square is V_trajectory + V_frame - V_observation (CGM's two-way estimator), but
+/// at least the larger of the first two. The frames' residuals are resampled rather than the
+/// frames: left out, a turn's first or last frames shorten the arc, and such a bootstrap spread
+/// the axis 2.1-2.7 times as far as the errors went under independent noise. By hand: the
+/// resampling is a few lines, and no library listed for the project offers a bootstrap over a
+/// Ceres problem.
 void hinge_spread(const std::vector<detail::KeyTrajectory>& key, const std::vector<double>& angles,
-                  const detail::AxisLine& refined, const JointFitConfig& config,
+                  const detail::RevoluteRefinement& hinge, const JointFitConfig& config,
                   JointFitResult& result) {
+    if (hinge.fitted.size() != key.size()) return;
     std::mt19937_64 rng(config.seed * 0x9e3779b97f4a7c15ull + 7);
     std::uniform_int_distribution<size_t> pick(0, key.size() - 1);
-    std::vector<detail::KeyTrajectory> sample(key.size());
-    double angle2 = 0.0, offset2 = 0.0;
-    int n = 0;
-    for (int b = 0; b < config.hinge_resamples; ++b) {
-        for (auto& s : sample) s = key[pick(rng)];
-        const detail::RevoluteRefinement r = detail::refine_revolute(
-            sample, angles, refined, config.noise_sigma,
-            config.inlier_threshold / config.noise_sigma, config.max_hinge_observations, false);
-        if (!r.ok) continue;
-        const double c = std::min(1.0, std::abs(r.axis.direction.dot(result.axis)));
-        angle2 += std::pow(std::acos(c), 2);
-        // The distance from the joint's origin to the resample's line.
-        const Eigen::Vector3d u = r.axis.direction.normalized();
-        const Eigen::Vector3d v = result.origin - r.axis.point;
-        offset2 += (v - v.dot(u) * u).squaredNorm();
-        ++n;
+    std::bernoulli_distribution flip(0.5);
+    std::vector<detail::KeyTrajectory> sample = key;
+    std::vector<double> sign_of_frame(angles.size(), 1.0);
+    enum Cluster { kTrajectory, kFrame, kObservation };
+    double variance[3][2] = {};  // [cluster][angle, offset]
+    for (const Cluster cluster : {kTrajectory, kFrame, kObservation}) {
+        double angle2 = 0.0, offset2 = 0.0;
+        int n = 0;
+        for (int b = 0; b < config.hinge_resamples; ++b) {
+            if (cluster == kTrajectory) {
+                for (auto& s : sample) s = key[pick(rng)];
+            } else {
+                if (cluster == kFrame)
+                    for (double& s : sign_of_frame) s = flip(rng) ? -1.0 : 1.0;
+                for (size_t i = 0; i < key.size(); ++i)
+                    for (size_t j = 0; j < key[i].points.size(); ++j) {
+                        const Eigen::Vector3d& model = hinge.fitted[i][j];
+                        if (!model.allFinite()) continue;  // took no part, and takes none now
+                        const double s = cluster == kFrame
+                                             ? sign_of_frame[static_cast<size_t>(key[i].frames[j])]
+                                             : (flip(rng) ? -1.0 : 1.0);
+                        sample[i].points[j] = model + s * (key[i].points[j] - model);
+                    }
+            }
+            const detail::RevoluteRefinement r = detail::refine_revolute(
+                sample, angles, hinge.axis, config.noise_sigma,
+                config.inlier_threshold / config.noise_sigma, config.max_hinge_observations, false);
+            if (!r.ok) continue;
+            const double c = std::min(1.0, std::abs(r.axis.direction.dot(result.axis)));
+            angle2 += std::pow(std::acos(c), 2);
+            // The distance from the joint's origin to the resample's line.
+            const Eigen::Vector3d u = r.axis.direction.normalized();
+            const Eigen::Vector3d v = result.origin - r.axis.point;
+            offset2 += (v - v.dot(u) * u).squaredNorm();
+            ++n;
+        }
+        // Fewer than half the resamples refined: no spread to report.
+        if (2 * n < config.hinge_resamples) return;
+        variance[cluster][0] = angle2 / n;
+        variance[cluster][1] = offset2 / n;
+        if (cluster == kTrajectory) sample = key;  // the wild resamples change it in place
     }
-    // Fewer than half the resamples refined: no spread to report.
-    if (2 * n < config.hinge_resamples) return;
-    result.axis_std = std::sqrt(angle2 / n);
-    result.origin_std = std::sqrt(offset2 / n);
+    double two_way[2];
+    for (int k = 0; k < 2; ++k)
+        two_way[k] =
+            std::max({variance[kTrajectory][k] + variance[kFrame][k] - variance[kObservation][k],
+                      variance[kTrajectory][k], variance[kFrame][k]});
+    result.axis_std = std::sqrt(two_way[0]);
+    result.origin_std = std::sqrt(two_way[1]);
 }
 
 /// refine: a trajectory is off the hinge only beyond this many times the median trajectory's
@@ -533,7 +576,7 @@ void refine(const Data& d, const RigidTrajectory* poses, const JointFitConfig& c
     set_geometry(result, hinge->axis.direction, hinge->axis.point, d, poses, config);
     result.axis_refined = true;
     result.num_off_hinge = hinge->num_discounted;
-    if (config.hinge_resamples > 0) hinge_spread(*key, angles, hinge->axis, config, result);
+    if (config.hinge_resamples > 0) hinge_spread(*key, angles, *hinge, config, result);
 
     // The hinge against free motion (Katz 2013's "else disconnected" as a model of its own),
     // for a child of the static body: a body pushed and turned on the table draws smooth arcs

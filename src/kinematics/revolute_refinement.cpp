@@ -12,11 +12,12 @@ namespace articulate::kinematics::detail {
 namespace {
 
 /// One observation: trajectory, slot of its frame among the angles solved for (-1: the anchor
-/// frame, whose angle is held), the point.
+/// frame, whose angle is held), the point, and its index among the trajectory's points.
 struct Obs {
     size_t traj;
     int slot;
     Eigen::Vector3d y;
+    size_t index;
 };
 
 /// The alternations of the free-motion test (hinge_residuals, drift_residuals) stop after this
@@ -329,7 +330,7 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
             const int f = t.frames[j];
             if (f < 0 || f >= F || slot[static_cast<size_t>(f)] == -2 || !t.points[j].allFinite())
                 continue;
-            obs.push_back({i, slot[static_cast<size_t>(f)], t.points[j]});
+            obs.push_back({i, slot[static_cast<size_t>(f)], t.points[j], j});
             x[i] += p0 + back[static_cast<size_t>(f)] * (t.points[j] - p0);
         }
     }
@@ -505,9 +506,15 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
     rotations(a, th);
     const Eigen::Vector3d p = refined.point;
     std::vector<double> e(obs.size());
+    out.fitted.resize(N);
+    for (size_t i = 0; i < N; ++i)
+        out.fitted[i].assign(trajectories[i].points.size(),
+                             Eigen::Vector3d::Constant(std::nan("")));
     for (size_t u = 0; u < obs.size(); ++u) {
         const Obs& o = obs[u];
-        e[u] = (o.y - p - rotation_of(o) * (x[o.traj] - p)).norm();
+        const Eigen::Vector3d model = p + rotation_of(o) * (x[o.traj] - p);
+        out.fitted[o.traj][o.index] = model;
+        e[u] = (o.y - model).norm();
         out.num_discounted += inv_sigma * e[u] > loss_scale ? 1 : 0;
     }
     out.median_residual.assign(N, std::nan(""));

@@ -179,16 +179,31 @@ struct NoisyDoor {
     std::vector<Eigen::Vector3d> features;
     std::vector<Traj> trajectories;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    NoisyDoor(double span, unsigned seed) {
+    /// frames: over which the door turns by span [deg]. With jitter_deg > 0, each frame's
+    /// points are first moved by one random rigid motion (jitter_deg about each axis through
+    /// the door's centre, jitter_m along each): an error common to the frame, as the parent's
+    /// pose error of a frame is to the child's features.
+    NoisyDoor(double span, unsigned seed, int frames = 60, double jitter_deg = 0.0,
+              double jitter_m = 0.0) {
         std::mt19937 rng(seed);
         features = test::patch(point + Eigen::Vector3d(0.05, -0.35, 0.0), {0.5, 0, 0}, {0, 0.7, 0},
                                30, rng);
-        trajectories = test::kinect_measure(
-            test::apply_motion(features,
-                               revolute_motion(axis, point, test::linspace(0.0, span * kDeg, 60))),
-            rng);
         for (const auto& f : features) centroid += f;
         centroid /= static_cast<double>(features.size());
+        std::vector<Traj> exact = test::apply_motion(
+            features, revolute_motion(axis, point, test::linspace(0.0, span * kDeg, frames)));
+        if (jitter_deg > 0.0) {
+            std::normal_distribution<double> turn(0.0, jitter_deg * kDeg), shift(0.0, jitter_m);
+            for (size_t t = 0; t < exact.front().size(); ++t) {
+                const Eigen::Matrix3d R = (Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitX()) *
+                                           Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitY()) *
+                                           Eigen::AngleAxisd(turn(rng), Eigen::Vector3d::UnitZ()))
+                                              .toRotationMatrix();
+                const Eigen::Vector3d d(shift(rng), shift(rng), shift(rng));
+                for (Traj& tr : exact) tr[t] = centroid + R * (tr[t] - centroid) + d;
+            }
+        }
+        trajectories = test::kinect_measure(exact, rng);
     }
 };
 
@@ -209,51 +224,84 @@ TEST(JointFit, RevoluteUnderKinectNoiseWithinTargets) {
     }
 }
 
-// The hinge's spread under the bootstrap over its features (JointFitConfig::hinge_resamples)
-// against the actual errors of the same doors under 24 draws of the Kinect noise: the errors
-// are as large as the spread says (their root mean square within a factor 2 of the spread's),
-// and each within twice its own case's spread in at least 20 of the 24 (a calibrated spread of
-// a two-dimensional error holds 98 % within twice its RMS). Without resamples, no spread.
+/// Errors of fitted hinges against their spreads, over draws of the noise: the errors are as
+/// large as the spread says when their root mean square lies within a factor 2 of the
+/// spread's, and a calibrated spread of a two-dimensional error holds 98 % within twice its RMS.
+struct SpreadCalibration {
+    double angle2 = 0, angle_std2 = 0, pos2 = 0, pos_std2 = 0;
+    int angle_within = 0, pos_within = 0, draws = 0;
+    void add(const JointFitResult& r, const Eigen::Vector3d& axis, const Eigen::Vector3d& point,
+             const Eigen::Vector3d& centroid) {
+        const double angle = test::axis_angle_deg(r.axis, axis) * kDeg;
+        const double pos = test::axis_position_error(point, axis, r.origin, r.axis, centroid);
+        angle2 += angle * angle;
+        angle_std2 += r.axis_std * r.axis_std;
+        pos2 += pos * pos;
+        pos_std2 += r.origin_std * r.origin_std;
+        angle_within += angle <= 2.0 * r.axis_std;
+        pos_within += pos <= 2.0 * r.origin_std;
+        ++draws;
+    }
+    /// Prints the figures under `name` and checks them: ratios in (0.5, 2), and each error
+    /// within twice its own spread in at least 20 of 24 draws (in proportion).
+    void expect_calibrated(const char* name) const {
+        const double angle_ratio = std::sqrt(angle2 / angle_std2);
+        const double pos_ratio = std::sqrt(pos2 / pos_std2);
+        std::printf(
+            "%s: error / spread RMS: angle %.2f, position %.2f; within twice the spread: angle "
+            "%d, position %d of %d\n",
+            name, angle_ratio, pos_ratio, angle_within, pos_within, draws);
+        EXPECT_GT(angle_ratio, 0.5) << name;
+        EXPECT_LT(angle_ratio, 2.0) << name;
+        EXPECT_GT(pos_ratio, 0.5) << name;
+        EXPECT_LT(pos_ratio, 2.0) << name;
+        EXPECT_GE(24 * angle_within, 20 * draws) << name;
+        EXPECT_GE(24 * pos_within, 20 * draws) << name;
+    }
+};
+
+// The hinge's spread (JointFitConfig::hinge_resamples) against the actual errors of the same
+// doors under 24 draws of the Kinect noise (SpreadCalibration). Without resamples, no spread.
 TEST(JointFit, HingeSpreadMatchesTheErrorUnderNoise) {
     JointFitConfig config;
     config.hinge_resamples = 32;
     for (double span : {30.0, 60.0}) {
-        double angle2 = 0, angle_std2 = 0, pos2 = 0, pos_std2 = 0;
-        int angle_within = 0, pos_within = 0;
-        constexpr int kDraws = 24;
-        for (unsigned seed = 1; seed <= kDraws; ++seed) {
+        SpreadCalibration calibration;
+        for (unsigned seed = 1; seed <= 24; ++seed) {
             const NoisyDoor door(span, 100 + seed);
             const JointFitResult r = fit_joint(door.trajectories, config);
             ASSERT_EQ(r.type, JointType::Revolute) << span << " " << seed;
             ASSERT_TRUE(std::isfinite(r.axis_std) && r.axis_std > 0.0) << span << " " << seed;
             ASSERT_TRUE(std::isfinite(r.origin_std) && r.origin_std > 0.0) << span << " " << seed;
-            const double angle = test::axis_angle_deg(r.axis, door.axis) * kDeg;
-            const double pos =
-                test::axis_position_error(door.point, door.axis, r.origin, r.axis, door.centroid);
-            angle2 += angle * angle;
-            angle_std2 += r.axis_std * r.axis_std;
-            pos2 += pos * pos;
-            pos_std2 += r.origin_std * r.origin_std;
-            angle_within += angle <= 2.0 * r.axis_std;
-            pos_within += pos <= 2.0 * r.origin_std;
+            calibration.add(r, door.axis, door.point, door.centroid);
         }
-        const double angle_ratio = std::sqrt(angle2 / angle_std2);
-        const double pos_ratio = std::sqrt(pos2 / pos_std2);
-        std::printf(
-            "span %.0f deg: error / spread RMS: angle %.2f, position %.2f; within twice "
-            "the spread: angle %d, position %d of %d\n",
-            span, angle_ratio, pos_ratio, angle_within, pos_within, kDraws);
-        EXPECT_GT(angle_ratio, 0.5) << span;
-        EXPECT_LT(angle_ratio, 2.0) << span;
-        EXPECT_GT(pos_ratio, 0.5) << span;
-        EXPECT_LT(pos_ratio, 2.0) << span;
-        EXPECT_GE(angle_within, 20) << span;
-        EXPECT_GE(pos_within, 20) << span;
+        calibration.expect_calibrated(span < 45.0 ? "span 30 deg" : "span 60 deg");
     }
     // A turn of 0.5 rad without resamples: no spread.
     const JointFitResult none = fit_joint(NoisyDoor(0.5 / kDeg, 1).trajectories, JointFitConfig{});
     EXPECT_TRUE(std::isnan(none.axis_std));
     EXPECT_TRUE(std::isnan(none.origin_std));
+}
+
+// Errors common to every feature of a frame: the parent's pose error of the frame moves all of
+// the child's features with it (in the parent's frame). A door turned by 30 deg over 15 frames,
+// each frame's points moved by one small random rigid motion (0.7 deg about each axis through
+// the door's centre, 1.5 mm along each) before the Kinect noise: 24 draws, the errors against
+// the spread as above. A bootstrap over the features alone sees none of it: its spreads were
+// half the errors (RMS ratios 1.97 and 1.50; 16 and 18 of 24 within twice the spread).
+TEST(JointFit, HingeSpreadCoversErrorsCommonToAFrame) {
+    JointFitConfig config;
+    config.hinge_resamples = 32;
+    config.test_free_motion = false;  // the jitter, not the hinge, is what this test is about
+    SpreadCalibration calibration;
+    for (unsigned seed = 1; seed <= 24; ++seed) {
+        const NoisyDoor door(30.0, 200 + seed, 15, 0.7, 0.0015);
+        const JointFitResult r = fit_joint(door.trajectories, config);
+        ASSERT_EQ(r.type, JointType::Revolute) << seed;
+        ASSERT_TRUE(std::isfinite(r.axis_std) && std::isfinite(r.origin_std)) << seed;
+        calibration.add(r, door.axis, door.point, door.centroid);
+    }
+    calibration.expect_calibrated("common frame errors");
 }
 
 /// A drawer pulled 25 cm towards the camera (along the depth, where quantisation is worst):
