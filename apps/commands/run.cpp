@@ -122,7 +122,7 @@ void print_summary(const pipeline::PipelineResult& r, const kinematics::Kinemati
         if (j.type == JointType::Revolute || j.type == JointType::Prismatic)
             out << " axis " << vec3(j.axis) << " origin " << vec3(j.origin);
         out << " confidence " << std::fixed << std::setprecision(3) << j.confidence;
-        // The hinge's spread under the bootstrap over its features: what the type's
+        // The hinge's spread under the bootstrap by feature and frame: what the type's
         // confidence, which saturates, does not say.
         if (std::isfinite(j.axis_std) && std::isfinite(j.origin_std))
             out << " (axis +/- " << std::setprecision(1) << j.axis_std * 180.0 / M_PI

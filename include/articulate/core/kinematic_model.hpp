@@ -46,9 +46,9 @@ struct Joint {
     JointTypeProbabilities probabilities;
     std::vector<double> values;           ///< per frame: [rad] revolute, [m] prismatic
     std::optional<std::array<double, 2>> limits;  ///< [lo, hi] in the units of values
-    /// Revolute: the spread of the axis under a bootstrap over the child's features, angle [rad]
-    /// and position at `origin` [m] (kinematics::JointFitResult::axis_std, origin_std); NaN
-    /// where not estimated.
+    /// Revolute: the spread of the axis under a bootstrap clustered by the child's features and
+    /// by frame, angle [rad] and position at `origin` [m] (kinematics::JointFitResult::axis_std,
+    /// origin_std); NaN where not estimated.
     double axis_std = std::numeric_limits<double>::quiet_NaN();
     double origin_std = std::numeric_limits<double>::quiet_NaN();
 };
