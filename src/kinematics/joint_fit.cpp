@@ -446,7 +446,9 @@ constexpr double kFreeMotionLossScale = 3.0;
 void hinge_spread(const std::vector<detail::KeyTrajectory>& key, const std::vector<double>& angles,
                   const detail::RevoluteRefinement& hinge, const JointFitConfig& config,
                   JointFitResult& result) {
-    if (hinge.fitted.size() != key.size()) return;
+    size_t points = 0;
+    for (const detail::KeyTrajectory& t : key) points += t.points.size();
+    if (hinge.fitted.size() != points) return;
     std::mt19937_64 rng(config.seed * 0x9e3779b97f4a7c15ull + 7);
     std::uniform_int_distribution<size_t> pick(0, key.size() - 1);
     std::bernoulli_distribution flip(0.5);
@@ -463,9 +465,10 @@ void hinge_spread(const std::vector<detail::KeyTrajectory>& key, const std::vect
             } else {
                 if (cluster == kFrame)
                     for (double& s : sign_of_frame) s = flip(rng) ? -1.0 : 1.0;
+                const Eigen::Vector3d* fitted = hinge.fitted.data();
                 for (size_t i = 0; i < key.size(); ++i)
                     for (size_t j = 0; j < key[i].points.size(); ++j) {
-                        const Eigen::Vector3d& model = hinge.fitted[i][j];
+                        const Eigen::Vector3d& model = *fitted++;
                         if (!model.allFinite()) continue;  // took no part, and takes none now
                         const double s = cluster == kFrame
                                              ? sign_of_frame[static_cast<size_t>(key[i].frames[j])]

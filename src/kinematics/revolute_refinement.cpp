@@ -506,14 +506,13 @@ RevoluteRefinement refine_revolute(const std::vector<KeyTrajectory>& trajectorie
     rotations(a, th);
     const Eigen::Vector3d p = refined.point;
     std::vector<double> e(obs.size());
-    out.fitted.resize(N);
-    for (size_t i = 0; i < N; ++i)
-        out.fitted[i].assign(trajectories[i].points.size(),
-                             Eigen::Vector3d::Constant(std::nan("")));
+    std::vector<size_t> start(N + 1, 0);  // trajectory i's first point in `fitted`
+    for (size_t i = 0; i < N; ++i) start[i + 1] = start[i] + trajectories[i].points.size();
+    out.fitted.assign(start[N], Eigen::Vector3d::Constant(std::nan("")));
     for (size_t u = 0; u < obs.size(); ++u) {
         const Obs& o = obs[u];
         const Eigen::Vector3d model = p + rotation_of(o) * (x[o.traj] - p);
-        out.fitted[o.traj][o.index] = model;
+        out.fitted[start[o.traj] + o.index] = model;
         e[u] = (o.y - model).norm();
         out.num_discounted += inv_sigma * e[u] > loss_scale ? 1 : 0;
     }

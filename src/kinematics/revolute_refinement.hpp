@@ -26,10 +26,10 @@ struct RevoluteRefinement {
     /// Per trajectory (index as `trajectories`): the median distance [m] of its observations
     /// from the refined model; NaN for a trajectory none of whose observations took part.
     std::vector<double> median_residual;
-    /// Per trajectory and point (indices as `trajectories`): the refined model's point there,
-    /// NaN for an observation that took no part (the wild bootstrap of the hinge's spread
-    /// resamples the residuals about these).
-    std::vector<std::vector<Eigen::Vector3d>> fitted;
+    /// Per point of `trajectories`, trajectory after trajectory in point order: the refined
+    /// model's point there, NaN for an observation that took no part (the wild bootstrap of the
+    /// hinge's spread resamples the residuals about these).
+    std::vector<Eigen::Vector3d> fitted;
     /// The free-motion alternative on the same observations: the hinge's poses times a slow
     /// drift (a polynomial in time per coordinate of a small motion, drift_residuals in the
     /// source). Per observation its squared residual [m^2] under the hinge and under free motion,

@@ -88,11 +88,12 @@ struct JointFitConfig {
     /// 1 mm a microwave door at twice the default sensor noise came out free (BENCHMARK.md).
     double free_motion_min_sigma = 0.0015;
     /// The spread of a refined revolute axis (JointFitResult::axis_std, origin_std): the hinge
-    /// refinement repeated on this many resamples of each of three wild bootstraps, whose
-    /// residuals change sign by feature, by frame and by observation (two-way clustering: a
-    /// feature that slid along an edge errs in all its frames, the parent's pose error of a
-    /// frame moves all the child's features, where the fit's own covariance would take every
-    /// observation as independent). 0: none (the stage benchmarks); the pipeline uses 32.
+    /// refinement repeated on this many resamples of each of three bootstraps: the child's
+    /// trajectories drawn with replacement, and the residuals' signs turned frame by frame and
+    /// observation by observation (two-way clustering: a feature that slid along an edge errs
+    /// in all its frames, the parent's pose error of a frame moves all the child's features,
+    /// where the fit's own covariance would take every observation as independent). 0: none
+    /// (the stage benchmarks); the pipeline uses 32.
     int hinge_resamples = 0;
     uint64_t seed = 1;
 
