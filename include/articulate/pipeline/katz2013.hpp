@@ -27,7 +27,7 @@ struct Katz2013Config {
     segmentation::GreedyConfig segmentation;
     motion::BodyPosesConfig motion;
     /// As kinematics::KinematicsConfig, with the bootstrap of each hinge's axis on
-    /// (JointFitConfig::hinge_resamples = 32, about 16 ms per hinge and joint pass: BENCHMARK.md).
+    /// (JointFitConfig::hinge_resamples = 32, about 12 ms per hinge and joint pass: BENCHMARK.md).
     kinematics::KinematicsConfig kinematics = [] {
         kinematics::KinematicsConfig k;
         k.joint.hinge_resamples = 32;
